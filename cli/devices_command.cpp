@@ -1,0 +1,8 @@
+// Placeholder until the command lands; keeps the CLI linkable.
+#include "commands.hpp"
+
+namespace shadescan::cli {
+
+void add_devices_command(CLI::App& /*app*/) {}
+
+}  // namespace shadescan::cli

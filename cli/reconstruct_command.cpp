@@ -1,0 +1,158 @@
+// shadescan reconstruct IMAGE -o OUT.{om,ply,obj,stl} [--mode M] [--mask MASK] [--set K=V]... [--json]
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "commands.hpp"
+#include "pipeline/error.hpp"
+#include "pipeline/image_io.hpp"
+#include "pipeline/model_io.hpp"
+#include "pipeline/modes.hpp"
+#include "pipeline/reconstruct.hpp"
+
+namespace shadescan::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReconstructArgs {
+  std::string image;
+  std::string output;
+  std::string mode;
+  std::string mask;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+Params params_from(const ReconstructArgs& args) {
+  Params params;
+  if (!args.mode.empty()) set_param(params, "mode", args.mode);
+  for (const auto& kv : args.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw Error(ErrorKind::usage, "--set takes KEY=VALUE, got '" + kv + "'");
+    }
+    set_param(params, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  find_mode(params.mode);  // an unknown mode is a usage error before any input is read
+  return params;
+}
+
+// Writes beside OUT in a staging directory and renames into place, so that a failure (or a
+// reader looking at OUT meanwhile) never sees a partial model.
+class StagingDir {
+ public:
+  explicit StagingDir(const fs::path& parent) {
+    std::string pattern = (parent / ".shadescan-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      throw Error(ErrorKind::io, "cannot create a staging directory in '" + parent.string() +
+                                     "': " + std::generic_category().message(errno));
+    }
+    path_ = pattern;
+  }
+  ~StagingDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  StagingDir(const StagingDir&) = delete;
+  StagingDir& operator=(const StagingDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::vector<fs::path> publish(const Model& model, const fs::path& out, const cv::Mat& texture) {
+  const std::string format = format_of(out);
+  fs::path parent = out.parent_path();
+  if (parent.empty()) parent = ".";
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) {
+    throw Error(ErrorKind::io, "cannot create '" + parent.string() + "': " + ec.message());
+  }
+  StagingDir staging(parent);
+  const auto written = write_model(model, staging.path(), out.stem().string(), format, texture);
+  std::vector<fs::path> placed;
+  // The model file goes last, so that its appearance means the .mtl and texture are there.
+  for (auto it = written.rbegin(); it != written.rend(); ++it) {
+    const fs::path target = parent / it->filename();
+    fs::rename(*it, target, ec);
+    if (ec) throw Error(ErrorKind::io, "cannot write '" + target.string() + "': " + ec.message());
+    placed.insert(placed.begin(), target);
+  }
+  return placed;
+}
+
+nlohmann::json summary(const Reconstruction& r, const Params& params,
+                       const std::vector<fs::path>& files, double total_ms) {
+  nlohmann::json j;
+  j["mode"] = params.mode;
+  j["params_hash"] = params_hash(params);
+  j["width"] = r.image_size.width;
+  j["height"] = r.image_size.height;
+  j["objects"] = r.outline.components.size();
+  j["vertices"] = r.mesh.points.size();
+  j["faces"] = r.mesh.faces.size();
+  j["delta"] = r.delta;
+  j["clusters"] = nlohmann::json::array();
+  for (std::size_t c = 0; c < r.clusters.sizes.size(); ++c) {
+    j["clusters"].push_back(
+        {{"size", r.clusters.sizes[c]}, {"mean_intensity", r.clusters.mean_intensity[c]}});
+  }
+  j["timings_ms"] = nlohmann::json::object();
+  for (const auto& t : r.timings) j["timings_ms"][t.stage] = t.ms;
+  j["total_ms"] = total_ms;
+  j["warnings"] = r.warnings;
+  j["outputs"] = nlohmann::json::array();
+  for (const auto& f : files) j["outputs"].push_back(f.string());
+  return j;
+}
+
+void run(const ReconstructArgs& args) {
+  const Params params = params_from(args);
+  format_of(args.output);  // refuse an unknown extension before the work
+  const cv::Mat image = load_image(args.image, params.max_pixels);
+  const cv::Mat mask = args.mask.empty() ? cv::Mat() : load_mask(args.mask, params.max_pixels);
+
+  const auto start = std::chrono::steady_clock::now();
+  const Reconstruction r = reconstruct(image, params, mask);
+  const Model model = build_model(r);
+  const double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  const auto files = publish(model, args.output, image);
+  if (args.json) std::cout << summary(r, params, files, total_ms).dump(2) << '\n';
+  for (const auto& w : r.warnings) std::cerr << "shadescan: warning: " << w << '\n';
+}
+
+}  // namespace
+
+void add_reconstruct_command(CLI::App& app) {
+  auto args = std::make_shared<ReconstructArgs>();
+  auto* cmd = app.add_subcommand("reconstruct", "build a 3D model from one image");
+  cmd->add_option("IMAGE", args->image, "input image (png, jpeg, bmp, pnm, tiff, webp)")
+      ->required();
+  cmd->add_option("-o,--output", args->output,
+                  "model to write; the extension picks the format: .om .ply .obj .stl")
+      ->required();
+  std::string mode_help = "depth method:";
+  for (const auto& m : modes()) mode_help += "\n  " + m.name + ": " + m.summary;
+  cmd->add_option("--mode", args->mode, mode_help);
+  cmd->add_option("--mask", args->mask, "object mask image (white = object) replacing the contour");
+  std::string set_help = "set a pipeline parameter (repeatable); keys:";
+  for (const auto& k : param_keys()) set_help += "\n  " + k.key + ": " + k.help;
+  cmd->add_option("--set", args->sets, set_help)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_flag("--json", args->json, "print a summary as JSON on stdout");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace shadescan::cli

@@ -1,0 +1,26 @@
+# The image -> mesh library: no daemon, device or config code in here.
+add_library(shadescan_pipeline
+  error.cpp
+  params.cpp
+  image_io.cpp
+  outline.cpp
+  vertices.cpp
+  mesh_cgal.cpp
+  intensity.cpp
+  flat_regions.cpp
+  cutting.cpp
+  median_smooth.cpp
+  modes.cpp
+  reconstruct.cpp
+  model.cpp
+  model_io.cpp
+)
+target_include_directories(shadescan_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(shadescan_pipeline
+  PUBLIC ${OpenCV_LIBS} OpenMeshCore
+  PRIVATE CGAL::CGAL shadescan_warnings)
+# OpenMesh's headers are not warning-clean under -Wpedantic: include them as system headers.
+get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+if(_om_inc)
+  target_include_directories(shadescan_pipeline SYSTEM PUBLIC ${_om_inc})
+endif()

@@ -1,0 +1,132 @@
+#include "cutting.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/core.hpp>
+
+namespace shadescan {
+namespace {
+
+// Seeds OpenCV's thread-local RNG, which kmeans++ draws from, and restores it afterwards, so that
+// one image always gives one clustering and other users of the RNG are not disturbed.
+class SeededRng {
+ public:
+  explicit SeededRng(std::uint64_t seed) : saved_(cv::theRNG().state) {
+    cv::theRNG().state = seed == 0 ? 0x9e3779b97f4a7c15ull : seed;
+  }
+  ~SeededRng() { cv::theRNG().state = saved_; }
+  SeededRng(const SeededRng&) = delete;
+  SeededRng& operator=(const SeededRng&) = delete;
+
+ private:
+  std::uint64_t saved_;
+};
+
+double intensity_of(const cv::Vec3f& bgr, IntensityKind kind) {
+  return kind == IntensityKind::value ? std::max({bgr[0], bgr[1], bgr[2]}) / 255.0
+                                      : (0.114 * bgr[0] + 0.587 * bgr[1] + 0.299 * bgr[2]) / 255.0;
+}
+
+}  // namespace
+
+Clusters cluster_colors(const cv::Mat& bgr, const cv::Mat& mask,
+                        const std::vector<cv::Vec3b>& vertex_colors, const Params& params,
+                        IntensityKind kind) {
+  // A regular grid over the object's bounding box, spaced so that about kmeans_samples pixels
+  // fall on the object.
+  const cv::Rect box = cv::boundingRect(mask);
+  const int area = std::max(1, cv::countNonZero(mask(box)));
+  const int stride = std::max(
+      1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(area) / params.kmeans_samples))));
+  std::vector<cv::Vec3f> picked;
+  picked.reserve(static_cast<std::size_t>(area / (stride * stride) + 16));
+  for (int y = box.y; y < box.y + box.height; y += stride) {
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    for (int x = box.x; x < box.x + box.width; x += stride) {
+      if (m[x] != 0) picked.emplace_back(p[x][0], p[x][1], p[x][2]);
+    }
+  }
+  // A tiny object may have fewer grid samples than clusters: its vertex colours fill in.
+  for (const auto& c : vertex_colors) {
+    if (static_cast<int>(picked.size()) >= params.kmeans_k) break;
+    picked.emplace_back(c[0], c[1], c[2]);
+  }
+  const cv::Mat samples(static_cast<int>(picked.size()), 3, CV_32F, picked.data());
+
+  const int k = std::min(params.kmeans_k, samples.rows);
+  Clusters out;
+  out.label.assign(vertex_colors.size(), 0);
+  if (k < 1) return out;
+
+  cv::Mat labels, centres;
+  {
+    SeededRng seeded(params.kmeans_seed);
+    cv::kmeans(samples, k, labels,
+               cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 20, 0.5),
+               /*attempts=*/1, cv::KMEANS_PP_CENTERS, centres);
+  }
+
+  std::vector<int> size(k, 0);
+  std::vector<double> sum(k, 0);
+  for (int i = 0; i < samples.rows; ++i) {
+    const int l = labels.at<int>(i);
+    ++size[l];
+    sum[l] += intensity_of(samples.at<cv::Vec3f>(i), kind) * params.depth_scale;
+  }
+  std::vector<double> mean(k);
+  for (int c = 0; c < k; ++c) {
+    mean[c] = size[c] > 0 ? sum[c] / size[c]
+                          : intensity_of(centres.at<cv::Vec3f>(c), kind) * params.depth_scale;
+  }
+
+  // Rank 0 = darkest ... k-1 = brightest.
+  std::vector<int> order(k);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return mean[a] < mean[b]; });
+  std::vector<int> rank_of(k);
+  for (int r = 0; r < k; ++r) {
+    rank_of[order[r]] = r;
+    out.sizes.push_back(size[order[r]]);
+    out.mean_intensity.push_back(mean[order[r]]);
+  }
+
+  for (std::size_t v = 0; v < vertex_colors.size(); ++v) {
+    const cv::Vec3f c(vertex_colors[v][0], vertex_colors[v][1], vertex_colors[v][2]);
+    double best = std::numeric_limits<double>::max();
+    for (int i = 0; i < k; ++i) {
+      const double d = cv::norm(c - centres.at<cv::Vec3f>(i), cv::NORM_L2SQR);
+      if (d < best) {
+        best = d;
+        out.label[v] = rank_of[i];
+      }
+    }
+  }
+  return out;
+}
+
+double cutting_delta(const std::vector<std::pair<int, int>>& edges,
+                     const std::vector<double>& depth, const std::vector<int>& label,
+                     int brightest) {
+  double sum = 0;
+  int pairs = 0;
+  for (const auto& [a, b] : edges) {
+    // Eq. (2) counts only pairs across clusters: B-C and D-E in Fig. 14, not A-B or C-D.
+    if ((label[a] == brightest) == (label[b] == brightest)) continue;
+    sum += std::abs(depth[a] - depth[b]);
+    ++pairs;
+  }
+  return pairs > 0 ? sum / pairs : 0;
+}
+
+void lower_cluster(std::vector<double>& depth, const std::vector<int>& label, int brightest,
+                   double delta) {
+  for (std::size_t v = 0; v < depth.size(); ++v) {
+    if (label[v] == brightest) depth[v] -= delta;
+  }
+}
+
+}  // namespace shadescan

@@ -1,0 +1,2 @@
+// Placeholder until the implementation lands; keeps the library linkable.
+#include "model_io.hpp"

@@ -1,0 +1,34 @@
+#pragma once
+// A mode is a named list of depth stages run after the mesh is built; adding a mode is adding a
+// list, not another code path through reconstruct().
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "intensity.hpp"
+#include "params.hpp"
+
+namespace shadescan {
+
+struct Reconstruction;
+
+using StageFn = void (*)(const cv::Mat& bgr, const Params& params, Reconstruction& r);
+
+struct Stage {
+  const char* name;  // as reported in timings ("flat_regions", ...)
+  StageFn run;
+};
+
+struct Mode {
+  std::string name;
+  std::string summary;
+  IntensityKind intensity;  // used unless params.intensity names one
+  std::vector<Stage> stages;
+};
+
+const std::vector<Mode>& modes();
+const Mode& find_mode(std::string_view name);  // throws Error(usage) listing the known modes
+
+}  // namespace shadescan

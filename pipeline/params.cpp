@@ -1,0 +1,176 @@
+#include "params.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+
+#include "error.hpp"
+
+namespace shadescan {
+namespace {
+
+[[noreturn]] void bad_value(std::string_view key, std::string_view value, std::string_view want) {
+  throw Error(ErrorKind::usage, "parameter '" + std::string(key) + "': '" + std::string(value) +
+                                    "' is not " + std::string(want));
+}
+
+double parse_number(std::string_view key, std::string_view value, double lo, double hi) {
+  double out = 0;
+  const auto* end = value.data() + value.size();
+  const auto [ptr, ec] = std::from_chars(value.data(), end, out);
+  if (ec != std::errc() || ptr != end || !std::isfinite(out)) bad_value(key, value, "a number");
+  if (out < lo || out > hi) {
+    char range[96];
+    std::snprintf(range, sizeof range, "in the range %g..%g", lo, hi);
+    bad_value(key, value, range);
+  }
+  return out;
+}
+
+std::int64_t parse_integer(std::string_view key, std::string_view value, std::int64_t lo,
+                           std::int64_t hi) {
+  std::int64_t out = 0;
+  const auto* end = value.data() + value.size();
+  const auto [ptr, ec] = std::from_chars(value.data(), end, out);
+  if (ec != std::errc() || ptr != end) bad_value(key, value, "a whole number");
+  if (out < lo || out > hi) {
+    bad_value(key, value, "in the range " + std::to_string(lo) + ".." + std::to_string(hi));
+  }
+  return out;
+}
+
+
+std::string text(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// One row per key: its help, how to parse it into Params and how to print it back. Keeping all
+// three together means a new key cannot be settable but missing from describe() or the hash.
+struct Field {
+  ParamInfo info;
+  std::function<void(Params&, std::string_view)> set;
+  std::function<std::string(const Params&)> get;
+};
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> table = [] {
+    std::vector<Field> f;
+    auto real = [&](const char* key, const char* help, double Params::*member, double lo,
+                    double hi) {
+      f.push_back({{key, help},
+                   [=](Params& p, std::string_view v) { p.*member = parse_number(key, v, lo, hi); },
+                   [=](const Params& p) { return text(p.*member); }});
+    };
+    auto integer = [&](const char* key, const char* help, int Params::*member, int lo, int hi) {
+      f.push_back({{key, help},
+                   [=](Params& p, std::string_view v) {
+                     p.*member = static_cast<int>(parse_integer(key, v, lo, hi));
+                   },
+                   [=](const Params& p) { return std::to_string(p.*member); }});
+    };
+    auto choice = [&](const char* key, const char* help, std::string Params::*member,
+                      std::initializer_list<std::string_view> choices) {
+      std::vector<std::string_view> kept(choices);
+      f.push_back({{key, help},
+                   [=](Params& p, std::string_view v) {
+                     for (auto c : kept) {
+                       if (c == v) {
+                         p.*member = std::string(v);
+                         return;
+                       }
+                     }
+                     std::string want = "one of";
+                     for (auto c : kept) want += " '" + std::string(c) + "'";
+                     bad_value(key, v, want);
+                   },
+                   [=](const Params& p) { return p.*member; }});
+    };
+    // The mode list lives in modes.cpp; mode names are checked there, when the mode is looked up,
+    // so that adding a mode does not mean editing this table.
+    f.push_back({{"mode", "depth method: paper (default), value, gray, ... (see `modes`)"},
+                 [](Params& p, std::string_view v) {
+                   if (v.empty()) bad_value("mode", v, "a mode name");
+                   p.mode = std::string(v);
+                 },
+                 [](const Params& p) { return p.mode; }});
+    real("canny_low", "Canny lower hysteresis threshold", &Params::canny_low, 0, 10000);
+    real("canny_high", "Canny upper hysteresis threshold", &Params::canny_high, 0, 10000);
+    integer("dilate_iterations", "3x3 dilations closing gaps in the edges", &Params::dilate_iterations,
+            0, 50);
+    integer("max_objects", "objects kept, largest first", &Params::max_objects, 1, 1000);
+    real("dp_epsilon", "Douglas-Peucker tolerance of the outline, px", &Params::dp_epsilon, 0.1, 100);
+    integer("grid_step", "spacing of interior vertices, px", &Params::grid_step, 2, 1000);
+    choice("intensity", "auto | value (HSV V) | gray (RGB grey)", &Params::intensity,
+           {"auto", "value", "gray"});
+    real("depth_scale", "depth of intensity 1.0", &Params::depth_scale, 1e-6, 1e6);
+    integer("kmeans_k", "colour clusters of the cutting step", &Params::kmeans_k, 2, 16);
+    f.push_back({{"kmeans_seed", "seed of the k-means initialisation"},
+                 [](Params& p, std::string_view v) {
+                   p.kmeans_seed = static_cast<std::uint64_t>(
+                       parse_integer("kmeans_seed", v, 0, std::numeric_limits<std::int64_t>::max()));
+                 },
+                 [](const Params& p) { return std::to_string(p.kmeans_seed); }});
+    integer("kmeans_samples", "object pixels sampled for k-means", &Params::kmeans_samples, 16,
+            10'000'000);
+    choice("cutting", "global: one delta for the whole brightest cluster", &Params::cutting,
+           {"global"});
+    real("median_radius", "search circle of the median filter, px", &Params::median_radius, 0, 10000);
+    f.push_back({{"max_pixels", "largest input accepted, width x height"},
+                 [](Params& p, std::string_view v) {
+                   p.max_pixels = parse_integer("max_pixels", v, 1, 1'000'000'000);
+                 },
+                 [](const Params& p) { return std::to_string(p.max_pixels); }});
+    return f;
+  }();
+  return table;
+}
+
+}  // namespace
+
+const std::vector<ParamInfo>& param_keys() {
+  static const std::vector<ParamInfo> keys = [] {
+    std::vector<ParamInfo> k;
+    for (const auto& f : fields()) k.push_back(f.info);
+    return k;
+  }();
+  return keys;
+}
+
+void set_param(Params& params, std::string_view key, std::string_view value) {
+  for (const auto& f : fields()) {
+    if (f.info.key == key) {
+      f.set(params, value);
+      return;
+    }
+  }
+  std::string known;
+  for (const auto& f : fields()) known += (known.empty() ? "" : ", ") + f.info.key;
+  throw Error(ErrorKind::usage,
+              "unknown parameter '" + std::string(key) + "' (known: " + known + ")");
+}
+
+std::vector<std::pair<std::string, std::string>> describe(const Params& params) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& f : fields()) out.emplace_back(f.info.key, f.get(params));
+  return out;
+}
+
+std::string params_hash(const Params& params) {
+  // FNV-1a 64 over "key=value\n" lines: stable across runs and builds, unlike std::hash.
+  std::uint64_t h = 14695981039346656037ull;
+  for (const auto& [key, value] : describe(params)) {
+    for (char c : key + "=" + value + "\n") {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ull;
+    }
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace shadescan

@@ -1,0 +1,56 @@
+#pragma once
+// Every tunable of the pipeline. Defaults are the paper's (Sintunata & Aoki 2015, Section V);
+// the CLI's --set KEY=VALUE and the daemon's [pipeline] table use the same key names.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace shadescan {
+
+struct Params {
+  std::string mode = "paper";  // a name from modes.hpp
+
+  // Contour (Section IV-A).
+  double canny_low = 50;
+  double canny_high = 150;
+  int dilate_iterations = 1;  // 3x3 dilations that close gaps in the Canny edges
+  int max_objects = 1;        // the paper reconstructs one object; more is our extension
+
+  // Vertices (Section IV-B).
+  double dp_epsilon = 2.0;  // Douglas-Peucker tolerance, px
+  int grid_step = 10;       // interior grid spacing, px
+
+  // Depth (Section IV-D).
+  std::string intensity = "auto";  // "auto" (the mode's), "value" (HSV V) or "gray" (RGB grey)
+  double depth_scale = 100;        // intensity 0..1 times this is the depth
+  int kmeans_k = 3;
+  std::uint64_t kmeans_seed = 1;  // fixed so that one image always gives one model
+  int kmeans_samples = 4096;      // object pixels sampled for clustering (cost is per sample)
+  std::string cutting = "global";  // "global": one delta for the whole brightest cluster
+  double median_radius = 15;       // px, image plane
+
+  // Input bounds, checked from the image header before any decoding.
+  std::int64_t max_pixels = 50'000'000;
+};
+
+struct ParamInfo {
+  std::string key;
+  std::string help;
+};
+
+// Keys accepted by set_param, with a line of help each.
+const std::vector<ParamInfo>& param_keys();
+
+// Parses `value` for `key` into params. Throws Error(usage) naming the key when the key is unknown
+// or the value does not parse or is out of range.
+void set_param(Params& params, std::string_view key, std::string_view value);
+
+// Every key with its current value as text, in param_keys() order.
+std::vector<std::pair<std::string, std::string>> describe(const Params& params);
+
+// A short stable hex digest of every value, so that records say which parameters made a model.
+std::string params_hash(const Params& params);
+
+}  // namespace shadescan

@@ -1,0 +1,91 @@
+#include "reconstruct.hpp"
+
+#include <chrono>
+#include <opencv2/imgproc.hpp>
+
+#include "error.hpp"
+#include "modes.hpp"
+#include "vertices.hpp"
+
+namespace shadescan {
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTiming>& out) : out_(out) {}
+  void lap(const char* stage) {
+    const auto now = std::chrono::steady_clock::now();
+    out_.push_back({stage, std::chrono::duration<double, std::milli>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<StageTiming>& out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+cv::Mat as_bgr8(const cv::Mat& image) {
+  if (image.empty()) throw Error(ErrorKind::bad_input, "the image is empty");
+  if (image.depth() != CV_8U) throw Error(ErrorKind::bad_input, "the image is not 8-bit");
+  switch (image.channels()) {
+    case 3: return image;
+    case 1: {
+      cv::Mat out;
+      cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
+      return out;
+    }
+    case 4: {
+      cv::Mat out;
+      cv::cvtColor(image, out, cv::COLOR_BGRA2BGR);
+      return out;
+    }
+    default: throw Error(ErrorKind::bad_input, "the image has an unsupported channel count");
+  }
+}
+
+}  // namespace
+
+Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv::Mat& mask) {
+  const Mode& mode = find_mode(params.mode);
+  Params effective = params;
+  if (effective.intensity == "auto") {
+    effective.intensity = mode.intensity == IntensityKind::value ? "value" : "gray";
+  }
+  const cv::Mat bgr = as_bgr8(input);
+  if (!mask.empty() && mask.size() != bgr.size()) {
+    throw Error(ErrorKind::usage, "the mask is " + std::to_string(mask.cols) + "x" +
+                                      std::to_string(mask.rows) + " but the image is " +
+                                      std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+  }
+
+  Reconstruction r;
+  r.image_size = bgr.size();
+  StageClock clock(r.timings);
+
+  r.outline = mask.empty() ? find_outline(bgr, effective) : outline_from_mask(mask, effective);
+  clock.lap("contour");
+  if (r.outline.components.empty()) {
+    throw Error(ErrorKind::no_object, mask.empty() ? "no object found: the image has no closed outline"
+                                                   : "no object found: the mask is empty");
+  }
+  const VertexSet vertices = generate_vertices(r.outline, effective);
+  clock.lap("vertices");
+  r.mesh = triangulate(vertices);
+  clock.lap("mesh");
+  if (r.mesh.faces.empty()) {
+    throw Error(ErrorKind::no_object, "no object found: the outline encloses no triangle");
+  }
+  if (r.outline.components.size() < static_cast<std::size_t>(effective.max_objects) &&
+      effective.max_objects > 1) {
+    r.warnings.push_back("found " + std::to_string(r.outline.components.size()) +
+                         " objects, max_objects is " + std::to_string(effective.max_objects));
+  }
+
+  for (const Stage& stage : mode.stages) {
+    stage.run(bgr, effective, r);
+    clock.lap(stage.name);
+  }
+  return r;
+}
+
+}  // namespace shadescan

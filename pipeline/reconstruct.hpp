@@ -1,0 +1,39 @@
+#pragma once
+// The whole pipeline: one BGR image in, one mesh with a depth per vertex out.
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "cutting.hpp"
+#include "mesh.hpp"
+#include "outline.hpp"
+#include "params.hpp"
+
+namespace shadescan {
+
+struct StageTiming {
+  std::string stage;
+  double ms = 0;
+};
+
+struct Reconstruction {
+  cv::Size image_size;
+  Outline outline;
+  PlanarMesh mesh;
+  std::vector<cv::Point> pixels;  // the pixel each vertex was sampled at
+  std::vector<cv::Vec3b> color;   // BGR per vertex
+  std::vector<double> level;      // intensity level per vertex, before any depth stage
+  std::vector<double> depth;      // final depth per vertex
+  Clusters clusters;              // empty unless the mode clusters
+  double delta = 0;               // the cutting algorithm's delta, Eq. (2)
+  std::vector<StageTiming> timings;
+  std::vector<std::string> warnings;
+};
+
+// Runs contour (or the given mask), vertices, mesh, then the stages of params.mode.
+// Throws Error(usage) for an unknown mode or bad parameters, Error(bad_input) for an image that is
+// not 8-bit 1/3/4-channel or is empty, Error(no_object) when no object is found.
+Reconstruction reconstruct(const cv::Mat& bgr, const Params& params, const cv::Mat& mask = {});
+
+}  // namespace shadescan
