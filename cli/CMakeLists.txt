@@ -7,7 +7,7 @@ add_executable(shadescan
 target_include_directories(shadescan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shadescan PRIVATE shadescan_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json
   shadescan_warnings)
-foreach(lib shadescan_synth shadescan_capture)
+foreach(lib shadescan_synth shadescan_capture shadescan_camera)
   if(TARGET ${lib})
     target_link_libraries(shadescan PRIVATE ${lib})
   endif()

@@ -17,7 +17,7 @@ add_library(shadescan_pipeline
 )
 target_include_directories(shadescan_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shadescan_pipeline
-  PUBLIC ${OpenCV_LIBS} OpenMeshCore
+  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs OpenMeshCore
   PRIVATE CGAL::CGAL shadescan_warnings)
 # OpenMesh's headers are not warning-clean under -Wpedantic: include them as system headers.
 get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)

@@ -63,13 +63,13 @@ Outline find_outline(const cv::Mat& bgr, const Params& params) {
   cv::Mat filled = cv::Mat::zeros(bgr.size(), CV_8U);
   cv::drawContours(filled, external, -1, cv::Scalar(255), cv::FILLED);
 
-  // The dilated band reaches dilate_iterations px beyond the edge: erode the filled region by as
-  // much, so that the outline lies on the object's edge and not on the backdrop around it.
-  // A border of background keeps erosion from treating the frame edge as object.
-  if (params.dilate_iterations > 0) {
-    cv::erode(filled, filled, kernel, cv::Point(-1, -1), params.dilate_iterations,
-              cv::BORDER_CONSTANT, cv::Scalar(0));
-  }
+  // The dilated band reaches dilate_iterations px beyond the edge, and Canny's edge pixel itself is
+  // the first backdrop pixel as often as the last object pixel (non-maximum suppression keeps one
+  // of the two): erode by one more, so that the outline lies on the object's edge, its vertices
+  // read the object's colour, and none of it lies on the backdrop. A background border keeps
+  // erosion from treating the frame edge as object.
+  cv::erode(filled, filled, kernel, cv::Point(-1, -1), params.dilate_iterations + 1,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
   return components_of(filled, params);
 }
 

@@ -22,8 +22,8 @@ struct Outline {
 };
 
 // Canny(canny_low, canny_high) on the grey image, dilate_iterations 3x3 dilations to close gaps,
-// external contours filled; then eroded by as much as it was dilated, so that the outline lies on
-// the object's edge rather than dilate_iterations pixels outside it.
+// external contours filled; then eroded by as much as it was dilated plus the edge pixel, so that
+// the outline lies on the object's edge rather than dilate_iterations pixels outside it.
 Outline find_outline(const cv::Mat& bgr, const Params& params);
 
 // A user-given mask (non-zero = object) replaces find_outline; holes in it are kept.

@@ -1,0 +1,136 @@
+// The whole pipeline on the paper's synthetic scenes, against their true depth.
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/error.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "synth/scene.hpp"
+
+namespace shadescan {
+namespace {
+
+Reconstruction run(const synth::Scene& scene, const std::string& mode) {
+  Params p;
+  p.mode = mode;
+  return reconstruct(scene.image, p, {});
+}
+
+std::vector<double> true_depth_at_vertices(const synth::Scene& s, const Reconstruction& r) {
+  std::vector<double> out;
+  for (const auto& q : r.pixels) out.push_back(s.depth.at<float>(q));
+  return out;
+}
+
+// RMSE after the least-squares affine fit a*d + b (shading fixes no absolute scale), over the
+// range of the true depth.
+double nrmse(const std::vector<double>& model, const std::vector<double>& truth) {
+  const double n = static_cast<double>(model.size());
+  const double mx = std::accumulate(model.begin(), model.end(), 0.0) / n;
+  const double my = std::accumulate(truth.begin(), truth.end(), 0.0) / n;
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    sxx += (model[i] - mx) * (model[i] - mx);
+    sxy += (model[i] - mx) * (truth[i] - my);
+  }
+  const double a = sxx > 0 ? sxy / sxx : 0, b = my - a * mx;
+  double se = 0;
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    const double e = a * model[i] + b - truth[i];
+    se += e * e;
+  }
+  const auto [lo, hi] = std::minmax_element(truth.begin(), truth.end());
+  return std::sqrt(se / n) / (*hi - *lo);
+}
+
+struct PlateAndTop {
+  double plate = 0;  // mean model depth of the vertices on the plate
+  double top = 0;    // mean model depth of the vertices near the sphere's apex
+};
+
+PlateAndTop plate_and_top(const synth::Scene& s, const Reconstruction& r) {
+  const auto truth = true_depth_at_vertices(s, r);
+  const double apex = *std::max_element(truth.begin(), truth.end());
+  // The plate is the most common true depth: flat, facing the camera.
+  const double plate_height = s.depth.at<float>(s.depth.rows / 2, s.depth.cols / 2 - 150);
+  PlateAndTop out;
+  int plate_n = 0, top_n = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (std::abs(truth[i] - plate_height) < 0.5) {
+      out.plate += r.depth[i];
+      ++plate_n;
+    } else if (truth[i] > apex - 3) {
+      out.top += r.depth[i];
+      ++top_n;
+    }
+  }
+  EXPECT_GT(plate_n, 100);
+  EXPECT_GT(top_n, 3);
+  out.plate /= plate_n;
+  out.top /= top_n;
+  return out;
+}
+
+TEST(EndToEnd, Figure2ValueModePutsThePlateAsHighAsTheSphereTop) {
+  const auto scene = synth::sphere_plate();
+  const auto r = run(scene, "value");
+  const auto m = plate_and_top(scene, r);
+  EXPECT_NEAR(m.plate, m.top, 2.0);
+}
+
+TEST(EndToEnd, Figure2PaperModeLowersThePlate) {
+  const auto scene = synth::sphere_plate();
+  const auto r = run(scene, "paper");
+  const auto m = plate_and_top(scene, r);
+  EXPECT_LT(m.plate, m.top - 15) << "plate " << m.plate << " top " << m.top;
+}
+
+TEST(EndToEnd, Figure2PaperModeIsThreeTimesCloserToTheTruth) {
+  const auto scene = synth::sphere_plate();
+  const auto value = run(scene, "value");
+  const auto paper = run(scene, "paper");
+  const double e_value = nrmse(value.depth, true_depth_at_vertices(scene, value));
+  const double e_paper = nrmse(paper.depth, true_depth_at_vertices(scene, paper));
+  RecordProperty("nrmse_value", std::to_string(e_value));
+  RecordProperty("nrmse_paper", std::to_string(e_paper));
+  EXPECT_LT(e_paper * 3, e_value) << "value " << e_value << " paper " << e_paper;
+}
+
+TEST(EndToEnd, SilhouetteMatchesTheTrueMask) {
+  for (const auto& name : synth::scene_names()) {
+    const auto scene = synth::make_scene(name);
+    Params p;
+    p.max_objects = name == "two-objects" ? 2 : 1;
+    const auto r = reconstruct(scene.image, p, {});
+    cv::Mat inter, uni;
+    cv::bitwise_and(r.outline.mask, scene.mask, inter);
+    cv::bitwise_or(r.outline.mask, scene.mask, uni);
+    EXPECT_GT(static_cast<double>(cv::countNonZero(inter)) / cv::countNonZero(uni), 0.97) << name;
+  }
+}
+
+TEST(EndToEnd, Figure4CuttingLowersTheYellowLettersUnderGrey) {
+  // Under RGB grey the yellow lettering is the brightest cluster and stands proud of the dome;
+  // the cutting step lowers it by a positive delta.
+  const auto scene = synth::lettered_dome();
+  Params p;
+  p.intensity = "gray";
+  const auto r = reconstruct(scene.image, p, {});
+  EXPECT_GT(r.delta, 1.0);
+  ASSERT_EQ(r.clusters.sizes.size(), 3u);
+  EXPECT_GT(r.clusters.mean_intensity[2], r.clusters.mean_intensity[1]);
+}
+
+TEST(EndToEnd, BlankImageHasNoObject) {
+  const cv::Mat blank(480, 640, CV_8UC3, cv::Scalar(255, 255, 255));
+  try {
+    reconstruct(blank, Params{}, {});
+    FAIL() << "a blank image gave a model";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::no_object);
+  }
+}
+
+}  // namespace
+}  // namespace shadescan
