@@ -2,10 +2,13 @@
 // Run: build/bench/shadescan_bench   (numbers go in README.md)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include <opencv2/core.hpp>
 
 #include "pipeline/cutting.hpp"
 #include "pipeline/flat_regions.hpp"
+#include "pipeline/frame_memory.hpp"
 #include "pipeline/median_smooth.hpp"
 #include "pipeline/model.hpp"
 #include "pipeline/reconstruct.hpp"
@@ -22,11 +25,15 @@ const synth::Scene& scene(int height) {
   return height == 480 ? vga : hd;
 }
 
+}  // namespace
+
 const Reconstruction& reference(int height) {
   static const Reconstruction vga = reconstruct(scene(480).image, Params{});
   static const Reconstruction hd = reconstruct(scene(1080).image, Params{});
   return height == 480 ? vga : hd;
 }
+
+namespace {
 
 Params value_params() {
   Params p;
@@ -94,7 +101,13 @@ void BM_Reconstruct(benchmark::State& state) {
   state.SetLabel(p.mode);
 }
 
-#define SIZES ->Arg(480)->Arg(1080)->Unit(benchmark::kMillisecond)
+// The least time of the repetitions is the cost of the code itself; the mean also holds whatever
+// else the machine was doing (a build on the other core, a CI neighbour).
+double least(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+#define SIZES                                                                 \
+  ->Arg(480)->Arg(1080)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics( \
+      "min", least)
 BENCHMARK(BM_Contour) SIZES;
 BENCHMARK(BM_Vertices) SIZES;
 BENCHMARK(BM_Mesh) SIZES;
@@ -108,14 +121,23 @@ BENCHMARK(BM_Reconstruct)
     ->Args({480, 1})
     ->Args({1080, 0})
     ->Args({1080, 1})
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", least);
 
 }  // namespace
+
+// Outside the anonymous namespace so that main can warm it up.
+const Reconstruction& reference(int height);
+
 }  // namespace shadescan
 
 int main(int argc, char** argv) {
   // The budget is per core: OpenCV's own thread pool would hide the cost of a stage.
   cv::setNumThreads(1);
+  shadescan::keep_frame_memory();  // as the daemon does
+  // Render and reconstruct the fixtures now, not inside the first timed iteration.
+  for (int height : {480, 1080}) shadescan::reference(height);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

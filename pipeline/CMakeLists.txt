@@ -10,10 +10,16 @@ add_library(shadescan_pipeline
   flat_regions.cpp
   cutting.cpp
   median_smooth.cpp
+  materials.cpp
+  albedo.cpp
+  eikonal.cpp
+  color_sfs.cpp
+  tsai_shah.cpp
   modes.cpp
   reconstruct.cpp
   model.cpp
   model_io.cpp
+  frame_memory.cpp
 )
 target_include_directories(shadescan_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shadescan_pipeline

@@ -7,23 +7,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/core.hpp>
 
+#include "seeded_rng.hpp"
+
 namespace shadescan {
 namespace {
-
-// Seeds OpenCV's thread-local RNG, which kmeans++ draws from, and restores it afterwards, so that
-// one image always gives one clustering and other users of the RNG are not disturbed.
-class SeededRng {
- public:
-  explicit SeededRng(std::uint64_t seed) : saved_(cv::theRNG().state) {
-    cv::theRNG().state = seed == 0 ? 0x9e3779b97f4a7c15ull : seed;
-  }
-  ~SeededRng() { cv::theRNG().state = saved_; }
-  SeededRng(const SeededRng&) = delete;
-  SeededRng& operator=(const SeededRng&) = delete;
-
- private:
-  std::uint64_t saved_;
-};
 
 double intensity_of(const cv::Vec3f& bgr, IntensityKind kind) {
   return kind == IntensityKind::value ? std::max({bgr[0], bgr[1], bgr[2]}) / 255.0
@@ -66,7 +53,7 @@ Clusters cluster_colors(const cv::Mat& bgr, const cv::Mat& mask,
   {
     SeededRng seeded(params.kmeans_seed);
     cv::kmeans(samples, k, labels,
-               cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 20, 0.5),
+               cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1.0),
                /*attempts=*/1, cv::KMEANS_PP_CENTERS, centres);
   }
 
@@ -120,6 +107,36 @@ double cutting_delta(const std::vector<std::pair<int, int>>& edges,
     ++pairs;
   }
   return pairs > 0 ? sum / pairs : 0;
+}
+
+std::vector<double> cutting_delta_local(const std::vector<std::pair<int, int>>& edges,
+                                        const std::vector<double>& depth,
+                                        const std::vector<int>& label, int brightest) {
+  const int n = static_cast<int>(depth.size());
+  std::vector<int> parent(static_cast<std::size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& [a, b] : edges) {
+    if (label[a] == brightest && label[b] == brightest) parent[find(a)] = find(b);
+  }
+  std::vector<double> sum(static_cast<std::size_t>(n), 0);
+  std::vector<int> pairs(static_cast<std::size_t>(n), 0);
+  for (const auto& [a, b] : edges) {
+    if ((label[a] == brightest) == (label[b] == brightest)) continue;
+    const int region = find(label[a] == brightest ? a : b);
+    sum[region] += std::abs(depth[a] - depth[b]);
+    ++pairs[region];
+  }
+  std::vector<double> delta(static_cast<std::size_t>(n), 0);
+  for (int v = 0; v < n; ++v) {
+    if (label[v] != brightest) continue;
+    const int region = find(v);
+    if (pairs[region] > 0) delta[v] = sum[region] / pairs[region];
+  }
+  return delta;
 }
 
 void lower_cluster(std::vector<double>& depth, const std::vector<int>& label, int brightest,

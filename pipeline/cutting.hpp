@@ -30,6 +30,15 @@ double cutting_delta(const std::vector<std::pair<int, int>>& edges,
                      const std::vector<double>& depth, const std::vector<int>& label,
                      int brightest);
 
+// The paper's future work (Section VI), cutting = "local": each connected region of cluster
+// `brightest` (vertices joined by mesh edges inside the cluster) gets Eq. (2) over its own border
+// edges only, so that two bright parts standing at different heights are each lowered by their
+// own step. Returns the delta of each vertex: 0 outside the cluster and for a region with no
+// border edge.
+std::vector<double> cutting_delta_local(const std::vector<std::pair<int, int>>& edges,
+                                        const std::vector<double>& depth,
+                                        const std::vector<int>& label, int brightest);
+
 // Lowers every vertex of cluster `brightest` by delta.
 void lower_cluster(std::vector<double>& depth, const std::vector<int>& label, int brightest,
                    double delta);

@@ -11,6 +11,7 @@
 #include <deque>
 #include <numeric>
 #include <unordered_map>
+#include <vector>
 
 #include "mesh.hpp"
 
@@ -69,56 +70,93 @@ void mark_domains(Cdt& cdt) {
   }
 }
 
-// A vertex where two parts of the outline touch carries two fans of faces joined only at it;
-// OpenMesh and every consumer of a manifold mesh need one vertex per fan.
-void split_pinched_vertices(PlanarMesh& m) {
-  const int n = static_cast<int>(m.points.size());
-  std::vector<std::vector<int>> faces_of(n);
-  for (int f = 0; f < static_cast<int>(m.faces.size()); ++f) {
-    for (int v : m.faces[f]) faces_of[v].push_back(f);
+// Every undirected edge once, and how many faces share it (1 = on the boundary, 2 = inside).
+struct EdgeCount {
+  std::pair<int, int> edge;
+  int faces;
+};
+
+std::vector<EdgeCount> count_edges(const PlanarMesh& m) {
+  std::vector<std::pair<int, int>> all;
+  all.reserve(m.faces.size() * 3);
+  for (const auto& f : m.faces) {
+    for (int i = 0; i < 3; ++i) {
+      all.emplace_back(std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3]));
+    }
   }
-  std::vector<int> parent;
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (int v = 0; v < n; ++v) {
-    const auto& fs = faces_of[v];
-    if (fs.size() < 2) continue;
-    parent.resize(fs.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    std::unordered_map<int, int> first_face_with;  // neighbour vertex -> local face index
-    for (int i = 0; i < static_cast<int>(fs.size()); ++i) {
-      for (int w : m.faces[fs[i]]) {
-        if (w == v) continue;
-        auto [it, fresh] = first_face_with.try_emplace(w, i);
-        if (!fresh) parent[find(i)] = find(it->second);
+  std::sort(all.begin(), all.end());
+  std::vector<EdgeCount> out;
+  out.reserve(all.size() / 2 + 8);
+  for (const auto& e : all) {
+    if (!out.empty() && out.back().edge == e) {
+      ++out.back().faces;
+    } else {
+      out.push_back({e, 1});
+    }
+  }
+  return out;
+}
+
+// A vertex where two parts of the outline touch carries two fans of faces joined only at it;
+// OpenMesh and every consumer of a manifold mesh need one vertex per fan. Such a vertex has more
+// than two boundary edges, which finds the rare ones cheaply; each of them is then split, one copy
+// per fan. Returns whether any vertex was split.
+bool split_pinched_vertices(PlanarMesh& m, const std::vector<EdgeCount>& edges) {
+  std::vector<int> boundary_degree(m.points.size(), 0);
+  for (const auto& e : edges) {
+    if (e.faces == 1) ++boundary_degree[e.edge.first], ++boundary_degree[e.edge.second];
+  }
+  std::vector<int> pinched;
+  for (int v = 0; v < static_cast<int>(boundary_degree.size()); ++v) {
+    if (boundary_degree[v] > 2) pinched.push_back(v);
+  }
+  if (pinched.empty()) return false;
+
+  for (int v : pinched) {
+    std::vector<int> fs;  // the faces around v
+    for (int f = 0; f < static_cast<int>(m.faces.size()); ++f) {
+      if (std::find(m.faces[f].begin(), m.faces[f].end(), v) != m.faces[f].end()) fs.push_back(f);
+    }
+    // Faces around v that share an edge v-w belong to one fan.
+    std::vector<int> fan(fs.size());
+    std::iota(fan.begin(), fan.end(), 0);
+    auto root = [&](int x) {
+      while (fan[x] != x) x = fan[x] = fan[fan[x]];
+      return x;
+    };
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      for (std::size_t j = i + 1; j < fs.size(); ++j) {
+        int shared = 0;
+        for (int a : m.faces[fs[i]]) {
+          for (int b : m.faces[fs[j]]) shared += a == b;
+        }
+        if (shared >= 2) fan[root(static_cast<int>(i))] = root(static_cast<int>(j));
       }
     }
-    std::unordered_map<int, int> copy_of_group;
-    const int keep = find(0);
-    for (int i = 0; i < static_cast<int>(fs.size()); ++i) {
-      const int g = find(i);
-      if (g == keep) continue;
-      auto [it, fresh] = copy_of_group.try_emplace(g, static_cast<int>(m.points.size()));
-      if (fresh) m.points.push_back(m.points[v]);
+    std::vector<std::pair<int, int>> copy_of_fan;  // fan root -> new vertex
+    const int keep = root(0);
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      const int r = root(static_cast<int>(i));
+      if (r == keep) continue;
+      auto it = std::find_if(copy_of_fan.begin(), copy_of_fan.end(),
+                             [&](const auto& c) { return c.first == r; });
+      if (it == copy_of_fan.end()) {
+        copy_of_fan.emplace_back(r, static_cast<int>(m.points.size()));
+        m.points.push_back(m.points[v]);
+        it = copy_of_fan.end() - 1;
+      }
       for (int& corner : m.faces[fs[i]]) {
         if (corner == v) corner = it->second;
       }
     }
   }
+  return true;
 }
 
-void collect_edges(PlanarMesh& m) {
+void set_edges(PlanarMesh& m, const std::vector<EdgeCount>& edges) {
   m.edges.clear();
-  m.edges.reserve(m.faces.size() * 3);
-  for (const auto& f : m.faces) {
-    for (int i = 0; i < 3; ++i) {
-      m.edges.emplace_back(std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3]));
-    }
-  }
-  std::sort(m.edges.begin(), m.edges.end());
-  m.edges.erase(std::unique(m.edges.begin(), m.edges.end()), m.edges.end());
+  m.edges.reserve(edges.size());
+  for (const auto& e : edges) m.edges.push_back(e.edge);
 }
 
 }  // namespace
@@ -153,23 +191,27 @@ PlanarMesh triangulate(const VertexSet& vertices) {
   mark_domains(cdt);
 
   // Number only the vertices of inside faces, so that every output point is used by a face.
-  // Constraint intersections appear here as vertices of their own.
+  // Constraint intersections appear here as vertices of their own. The info field, no longer
+  // needed for the input order, holds the output index (-1 = not yet numbered).
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
   PlanarMesh m;
-  std::unordered_map<Cdt::Vertex_handle, int> index;
+  m.points.reserve(unique_points.size());
+  m.faces.reserve(unique_points.size() * 2);
   auto index_of = [&](Cdt::Vertex_handle v) {
-    auto [it, fresh] = index.try_emplace(v, static_cast<int>(m.points.size()));
-    if (fresh) {
+    if (v->info() < 0) {
+      v->info() = static_cast<int>(m.points.size());
       m.points.emplace_back(static_cast<float>(v->point().x()),
                             static_cast<float>(v->point().y()));
     }
-    return it->second;
+    return v->info();
   };
   for (FaceHandle f : cdt.finite_face_handles()) {
     if (!f->info().in_domain()) continue;
     m.faces.push_back({index_of(f->vertex(0)), index_of(f->vertex(1)), index_of(f->vertex(2))});
   }
-  split_pinched_vertices(m);
-  collect_edges(m);
+  auto edges = count_edges(m);
+  if (split_pinched_vertices(m, edges)) edges = count_edges(m);
+  set_edges(m, edges);
   return m;
 }
 

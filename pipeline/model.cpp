@@ -9,6 +9,7 @@ Model build_model(const Reconstruction& r) {
   m.request_vertex_normals();
   m.request_face_normals();
 
+  m.reserve(r.mesh.points.size(), r.mesh.edges.size(), r.mesh.faces.size());
   const float w = static_cast<float>(r.image_size.width);
   const float h = static_cast<float>(r.image_size.height);
   std::vector<Model::VertexHandle> handle;

@@ -1,10 +1,15 @@
 #include "modes.hpp"
 
+#include <algorithm>
+#include <numeric>
+
+#include "color_sfs.hpp"
 #include "cutting.hpp"
 #include "error.hpp"
 #include "flat_regions.hpp"
 #include "median_smooth.hpp"
 #include "reconstruct.hpp"
+#include "tsai_shah.hpp"
 
 namespace shadescan {
 namespace {
@@ -28,17 +33,56 @@ void cutting_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) 
   // Delta is measured on the depths as the earlier stages left them (after the flat-region
   // search), the order of Section IV-D.
   r.delta = cutting_delta(r.mesh.edges, r.depth, r.clusters.label, brightest);
-  lower_cluster(r.depth, r.clusters.label, brightest, r.delta);
+  if (params.cutting == "local") {
+    const auto local = cutting_delta_local(r.mesh.edges, r.depth, r.clusters.label, brightest);
+    for (std::size_t v = 0; v < r.depth.size(); ++v) r.depth[v] -= local[v];
+  } else {
+    lower_cluster(r.depth, r.clusters.label, brightest, r.delta);
+  }
 }
 
 void median_smooth_stage(const cv::Mat&, const Params& params, Reconstruction& r) {
   r.depth = median_smooth(r.mesh.points, r.depth, params.median_radius);
 }
 
+// Tsai & Shah assume one albedo: the object's brightest V is taken as albedo 1.
+void tsai_shah_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
+  cv::Mat v = value_image(bgr);
+  double top = 0;
+  cv::minMaxLoc(v, nullptr, &top, nullptr, nullptr, r.outline.mask);
+  if (top > 0) v /= top;
+  const cv::Mat z = tsai_shah(v, r.outline.mask, params.sfs_iterations);
+  for (std::size_t i = 0; i < r.pixels.size(); ++i) r.depth[i] = z.at<float>(r.pixels[i]);
+}
+
+void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
+  const ShadingDepth sfs = color_sfs(bgr, r.outline.mask, params);
+  for (std::size_t i = 0; i < r.pixels.size(); ++i) {
+    r.depth[i] = sample_depth(sfs.depth, r.pixels[i], params.sfs_downsample);
+  }
+  // Materials are reported as clusters, ranked darkest to brightest albedo like the paper's.
+  const int k = static_cast<int>(sfs.albedo.size());
+  std::vector<int> order(static_cast<std::size_t>(k)), rank_of(static_cast<std::size_t>(k));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return sfs.albedo[a] < sfs.albedo[b]; });
+  r.clusters = {};
+  for (int i = 0; i < k; ++i) {
+    rank_of[order[i]] = i;
+    r.clusters.sizes.push_back(sfs.materials.pixels[order[i]]);
+    r.clusters.mean_intensity.push_back(sfs.albedo[order[i]] * params.depth_scale);
+  }
+  for (const auto& q : r.pixels) {
+    r.clusters.label.push_back(rank_of[sfs.materials.label.at<unsigned char>(q)]);
+  }
+}
+
 constexpr Stage kIntensity{"intensity", intensity_stage};
 constexpr Stage kFlatRegions{"flat_regions", flat_regions_stage};
 constexpr Stage kCutting{"cutting", cutting_stage};
 constexpr Stage kMedianSmooth{"median_smooth", median_smooth_stage};
+constexpr Stage kTsaiShah{"tsai_shah", tsai_shah_stage};
+constexpr Stage kColorSfs{"color_sfs", color_sfs_stage};
 
 }  // namespace
 
@@ -50,6 +94,14 @@ const std::vector<Mode>& modes() {
        {kIntensity}},
       {"gray", "RGB grey as depth, nothing else (Eq. 1 on the grey image)", IntensityKind::gray,
        {kIntensity}},
+      {"tsai-shah",
+       "Tsai & Shah 1994: linear approximation of the reflectance, light at the camera, one "
+       "albedo (sfs_iterations)",
+       IntensityKind::value, {kIntensity, kTsaiShah}},
+      {"color-sfs",
+       "paints by chromaticity, shading = V / paint albedo, eikonal |grad z| = sqrt(1/S^2 - 1) "
+       "by fast marching from the silhouette (depth in px)",
+       IntensityKind::value, {kIntensity, kColorSfs}},
   };
   return all;
 }

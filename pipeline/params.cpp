@@ -116,9 +116,26 @@ const std::vector<Field>& fields() {
                  [](const Params& p) { return std::to_string(p.kmeans_seed); }});
     integer("kmeans_samples", "object pixels sampled for k-means", &Params::kmeans_samples, 16,
             10'000'000);
-    choice("cutting", "global: one delta for the whole brightest cluster", &Params::cutting,
-           {"global"});
+    choice("cutting",
+           "global: one delta for the whole brightest cluster (the paper); local: one delta per "
+           "connected bright region, from its own border edges",
+           &Params::cutting, {"global", "local"});
     real("median_radius", "search circle of the median filter, px", &Params::median_radius, 0, 10000);
+    integer("sfs_iterations", "tsai-shah: Jacobi iterations of the Newton step",
+            &Params::sfs_iterations, 1, 100000);
+    real("sfs_min_shading", "shape from shading: least shading S (caps the slope)",
+         &Params::sfs_min_shading, 1e-4, 0.99);
+    integer("sfs_downsample", "color-sfs: solve on a grid this many times coarser",
+            &Params::sfs_downsample, 1, 16);
+    integer("sfs_materials", "color-sfs: most paints told apart by chromaticity",
+            &Params::sfs_materials, 1, 16);
+    real("sfs_chroma_tolerance", "color-sfs: chromaticity spread within one paint",
+         &Params::sfs_chroma_tolerance, 1e-4, 1);
+    real("sfs_albedo_percentile", "color-sfs: percentile of a paint's shading taken as 1",
+         &Params::sfs_albedo_percentile, 50, 100);
+    real("sfs_rim_shading",
+         "color-sfs: silhouette pixels with S below this are rims (z = 0), others cliffs",
+         &Params::sfs_rim_shading, 0, 1);
     f.push_back({{"max_pixels", "largest input accepted, width x height"},
                  [](Params& p, std::string_view v) {
                    p.max_pixels = parse_integer("max_pixels", v, 1, 1'000'000'000);

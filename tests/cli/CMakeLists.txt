@@ -4,5 +4,5 @@ target_include_directories(cli_test_reconstruct PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(cli_test_reconstruct PRIVATE shadescan_pipeline shadescan_synth
   nlohmann_json::nlohmann_json GTest::gtest_main shadescan_warnings)
 add_dependencies(cli_test_reconstruct shadescan)
-gtest_discover_tests(cli_test_reconstruct PROPERTIES ENVIRONMENT "${SHADESCAN_TEST_ENV}"
+gtest_discover_tests(cli_test_reconstruct PROPERTIES ${SHADESCAN_TEST_PROPERTIES}
   DISCOVERY_TIMEOUT 60)

@@ -9,6 +9,6 @@ foreach(src ${pipeline_tests})
   if(name MATCHES "end_to_end")
     target_link_libraries(pipeline_${name} PRIVATE shadescan_synth)
   endif()
-  gtest_discover_tests(pipeline_${name} PROPERTIES ENVIRONMENT "${SHADESCAN_TEST_ENV}"
+  gtest_discover_tests(pipeline_${name} PROPERTIES ${SHADESCAN_TEST_PROPERTIES}
     DISCOVERY_TIMEOUT 60)
 endforeach()

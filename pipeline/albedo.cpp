@@ -1,0 +1,107 @@
+#include "albedo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace shadescan {
+namespace {
+
+// V (0..1) below which a ratio is mostly 8-bit rounding.
+constexpr float kDarkValue = 0.06f;
+constexpr std::size_t kMinBorderPairs = 10;  // fewer and a border's ratio is not trusted
+constexpr double kFloor = 1.0 / 255;         // the least albedo an 8-bit picture can show
+
+double median(std::vector<double>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+double percentile_of(std::vector<double>& v, double percentile) {
+  if (v.empty()) return 1.0;
+  const auto at = static_cast<std::ptrdiff_t>(
+      std::clamp(percentile / 100.0, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + at, v.end());
+  return v[static_cast<std::size_t>(at)];
+}
+
+}  // namespace
+
+std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
+                                    const Materials& materials, double percentile) {
+  const int k = static_cast<int>(materials.chroma.size());
+  if (k == 0) return {};
+
+  // log(V_p / V_q) for pixel pairs two apart across a border: the pixel between them may mix the
+  // two paints in a real camera, so it is stepped over.
+  std::vector<std::vector<double>> ratios(static_cast<std::size_t>(k * k));
+  constexpr int kStep = 2;
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      if (mask.at<unsigned char>(y, x) == 0) continue;
+      const float vp = value.at<float>(y, x);
+      if (vp < kDarkValue) continue;
+      const int a = materials.label.at<unsigned char>(y, x);
+      for (const cv::Point d : {cv::Point(kStep, 0), cv::Point(0, kStep)}) {
+        const cv::Point q(x + d.x, y + d.y);
+        if (q.x >= mask.cols || q.y >= mask.rows || mask.at<unsigned char>(q) == 0) continue;
+        const int b = materials.label.at<unsigned char>(q);
+        const float vq = value.at<float>(q);
+        if (b == a || vq < kDarkValue) continue;
+        // Stored as log(V_lo / V_hi) for lo < hi, so one list per unordered pair.
+        const double r = std::log(static_cast<double>(vp) / vq);
+        if (a < b) ratios[static_cast<std::size_t>(a * k + b)].push_back(r);
+        else ratios[static_cast<std::size_t>(b * k + a)].push_back(-r);
+      }
+    }
+  }
+
+  // Least squares on x = log(albedo): x_a - x_b = median ratio, weighted by sqrt(pairs); a weak
+  // pull towards 0 fixes the free offset of each group (rescaled below anyway).
+  std::vector<int> group(static_cast<std::size_t>(k));
+  std::iota(group.begin(), group.end(), 0);
+  auto find = [&](int g) {
+    while (group[static_cast<std::size_t>(g)] != g) g = group[static_cast<std::size_t>(g)];
+    return g;
+  };
+  cv::Mat A = cv::Mat::zeros(k, k, CV_64F), rhs = cv::Mat::zeros(k, 1, CV_64F);
+  for (int c = 0; c < k; ++c) A.at<double>(c, c) += 1e-6;
+  for (int a = 0; a < k; ++a) {
+    for (int b = a + 1; b < k; ++b) {
+      auto& list = ratios[static_cast<std::size_t>(a * k + b)];
+      if (list.size() < kMinBorderPairs) continue;
+      const double m = median(list), w = static_cast<double>(list.size());
+      // Normal equations of w (x_a - x_b - m)^2.
+      A.at<double>(a, a) += w;
+      A.at<double>(b, b) += w;
+      A.at<double>(a, b) -= w;
+      A.at<double>(b, a) -= w;
+      rhs.at<double>(a) += w * m;
+      rhs.at<double>(b) -= w * m;
+      group[static_cast<std::size_t>(find(a))] = find(b);
+    }
+  }
+  cv::Mat x;
+  cv::solve(A, rhs, x, cv::DECOMP_SVD);
+
+  // Scale each group so that its brightest shading is 1.
+  std::vector<std::vector<double>> shading(static_cast<std::size_t>(k));
+  const int stride = std::max(1, static_cast<int>(std::sqrt(cv::countNonZero(mask) / 20000.0)));
+  for (int y = 0; y < mask.rows; y += stride) {
+    for (int x0 = 0; x0 < mask.cols; x0 += stride) {
+      if (mask.at<unsigned char>(y, x0) == 0) continue;
+      const int c = materials.label.at<unsigned char>(y, x0);
+      shading[static_cast<std::size_t>(find(c))].push_back(value.at<float>(y, x0) /
+                                                           std::exp(x.at<double>(c)));
+    }
+  }
+  std::vector<double> albedo(static_cast<std::size_t>(k));
+  for (int c = 0; c < k; ++c) {
+    const double top = percentile_of(shading[static_cast<std::size_t>(find(c))], percentile);
+    albedo[static_cast<std::size_t>(c)] = std::max(kFloor, std::exp(x.at<double>(c)) * top);
+  }
+  return albedo;
+}
+
+}  // namespace shadescan

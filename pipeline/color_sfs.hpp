@@ -1,0 +1,44 @@
+#pragma once
+// The `color-sfs` mode's shape from shading: paints from chromaticity, albedo per paint, shading
+// S = V / albedo, and the surface from |grad z| = sqrt(1 / S^2 - 1), the Lambertian law with the
+// light at the camera (Sintunata & Aoki's assumptions), solved by fast marching from the
+// silhouette with z = 0 on the contour.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "materials.hpp"
+#include "params.hpp"
+
+namespace shadescan {
+
+struct ShadingDepth {
+  cv::Mat depth;  // CV_32F, px (the unit of x and y: the model comes out in true proportion)
+  cv::Mat shading;  // CV_32F, S in [sfs_min_shading, 1] inside the mask, 1 outside
+  Materials materials;
+  std::vector<double> albedo;  // per material, V units
+};
+
+// V = max(b, g, r) / 255 as CV_32F.
+cv::Mat value_image(const cv::Mat& bgr);
+
+// S = V / albedo(label), clamped to [min_shading, 1]: a black pixel gets the steepest slope
+// allowed rather than an infinite one, an over-bright one lies flat.
+cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials& materials,
+                      const std::vector<double>& albedo, double min_shading);
+
+// Where the silhouette is an occluding rim, the surface turns away from the light and S at the
+// rim pixel is low: there z = 0 holds, and the backdrop pixel beyond it is a seed. Where S stays
+// high up to the silhouette, the object ends in a cliff of unknown height (a plate's edge, a
+// vase cut off at its mouth): no seed, so that no false z = 0 is propagated inwards. A connected
+// part of the mask with no rim at all (a plate) is seeded all round, fixing its free offset.
+cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading);
+
+// The whole solve on bgr (CV_8UC3) inside mask, on a grid sub-sampled by params.sfs_downsample.
+ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params);
+
+// Bilinear sample of a depth map at pixel p of the full-resolution image, for a map computed on
+// a grid `downsample` times coarser.
+double sample_depth(const cv::Mat& depth, cv::Point p, int downsample);
+
+}  // namespace shadescan

@@ -1,0 +1,32 @@
+#pragma once
+// Materials from colour: clusters of chromaticity (b, g, r) / (b + g + r), which a Lambertian
+// surface keeps under any shading, so that a cluster is a paint rather than a light level (the
+// paper's k-means clusters V-coloured pixels, which mixes the two).
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace shadescan {
+
+struct Materials {
+  cv::Mat label;                  // CV_8U per pixel, material index; 0 outside the mask
+  std::vector<cv::Vec2f> chroma;  // per material: (b, g) / (b + g + r) of its centre
+  std::vector<int> pixels;        // per material: object pixels labelled with it
+};
+
+struct MaterialOptions {
+  int max_materials = 8;
+  double tolerance = 0.03;  // chromaticity distance a material's pixels stay within
+  int samples = 4096;       // object pixels sampled on a grid for the clustering
+  std::uint64_t seed = 1;
+};
+
+// k-means on the chromaticity of sampled object pixels bright enough for their chromaticity to
+// mean something, with k grown from 1 until 99.5 % of the samples lie within `tolerance` of their
+// centre (or k = max_materials): the number of paints is not known in advance. Every object
+// pixel then takes the nearest centre; dark pixels too, whose colour is mostly noise, which
+// matters little since their shading is near 0 whatever their albedo.
+Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask, const MaterialOptions& options);
+
+}  // namespace shadescan
