@@ -38,7 +38,7 @@ endforeach()
 enable_testing()
 
 # Each folder owns its CMakeLists.txt; a folder that is not there yet is simply skipped.
-foreach(dir pipeline synth capture config daemon cli tests bench)
+foreach(dir pipeline synth capture config daemon eval render cli tests bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

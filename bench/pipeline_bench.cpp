@@ -105,9 +105,12 @@ void BM_Reconstruct(benchmark::State& state) {
 // else the machine was doing (a build on the other core, a CI neighbour).
 double least(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
-#define SIZES                                                                 \
-  ->Arg(480)->Arg(1080)->Unit(benchmark::kMillisecond)->Repetitions(5)->ComputeStatistics( \
-      "min", least)
+#define SIZES                         \
+  ->Arg(480)                          \
+      ->Arg(1080)                     \
+      ->Unit(benchmark::kMillisecond) \
+      ->Repetitions(5)                \
+      ->ComputeStatistics("min", least)
 BENCHMARK(BM_Contour) SIZES;
 BENCHMARK(BM_Vertices) SIZES;
 BENCHMARK(BM_Mesh) SIZES;

@@ -42,6 +42,9 @@ class Source {
   virtual std::optional<Frame> next(std::chrono::milliseconds timeout) = 0;
   virtual SourceStatus status() const = 0;
 
+  // Called from the daemon's pipeline thread just before the pipeline runs on the frame, so that
+  // a file-backed source can count the runs that died while working on an input.
+  virtual void begin_processing(const Frame& /*frame*/) {}
   // Called once per frame handed out, from the daemon's pipeline thread (which is not the thread
   // calling next()). Live sources have nothing to retire.
   virtual void acknowledge(const Frame& /*frame*/, FrameOutcome /*outcome*/) {}

@@ -9,5 +9,7 @@ namespace shadescan::cli {
 void add_reconstruct_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_devices_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 }  // namespace shadescan::cli

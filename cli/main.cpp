@@ -11,12 +11,18 @@ namespace {
 // Documented in README.md; scripts depend on them.
 int exit_code(shadescan::ErrorKind kind) {
   switch (kind) {
-    case shadescan::ErrorKind::usage: return 2;
-    case shadescan::ErrorKind::config: return 2;
-    case shadescan::ErrorKind::bad_input: return 3;
-    case shadescan::ErrorKind::no_object: return 4;
-    case shadescan::ErrorKind::io: return 5;
-    case shadescan::ErrorKind::device: return 6;
+    case shadescan::ErrorKind::usage:
+      return 2;
+    case shadescan::ErrorKind::config:
+      return 2;
+    case shadescan::ErrorKind::bad_input:
+      return 3;
+    case shadescan::ErrorKind::no_object:
+      return 4;
+    case shadescan::ErrorKind::io:
+      return 5;
+    case shadescan::ErrorKind::device:
+      return 6;
   }
   return 1;
 }
@@ -29,6 +35,8 @@ int main(int argc, char** argv) {
   shadescan::cli::add_reconstruct_command(app);
   shadescan::cli::add_synth_command(app);
   shadescan::cli::add_devices_command(app);
+  shadescan::cli::add_eval_command(app);
+  shadescan::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,4 +1,5 @@
-// shadescan reconstruct IMAGE -o OUT.{om,ply,obj,stl} [--mode M] [--mask MASK] [--set K=V]... [--json]
+// shadescan reconstruct IMAGE -o OUT.{om,ply,obj,stl} [--mode M] [--mask MASK] [--set K=V]...
+// [--json]
 
 #include <cerrno>
 #include <chrono>

@@ -37,42 +37,135 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading) {
   cv::Mat parts;
   const int count = cv::connectedComponents(mask, parts, 4, CV_32S);
+  const int w = mask.cols, h = mask.rows;
+  // The object's border pixels: inside, with a 4-neighbour outside (or the frame's edge).
+  cv::Mat inner;
+  cv::erode(mask, inner, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const cv::Mat border = mask & ~inner;
+  cv::Mat inside_by;  // distance to the backdrop, px
+  cv::distanceTransform(mask, inside_by, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+
   cv::Mat seeds = cv::Mat::zeros(mask.size(), CV_8U);
   std::vector<char> has_rim(static_cast<std::size_t>(count), 0);
-  const int w = mask.cols, h = mask.rows;
-  auto outside_neighbours = [&](int x, int y, auto&& visit) {
+  auto seed_outside = [&](int x, int y) {
     const cv::Point around[] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+    bool any = false;
     for (const cv::Point& q : around) {
-      if (q.x >= 0 && q.y >= 0 && q.x < w && q.y < h && mask.at<unsigned char>(q) == 0) visit(q);
-    }
-  };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (mask.at<unsigned char>(y, x) == 0 || shading.at<float>(y, x) >= rim_shading) continue;
-      outside_neighbours(x, y, [&](cv::Point q) {
+      if (q.x >= 0 && q.y >= 0 && q.x < w && q.y < h && mask.at<unsigned char>(q) == 0) {
         seeds.at<unsigned char>(q) = 255;
-        has_rim[static_cast<std::size_t>(parts.at<int>(y, x))] = 1;
-      });
+        any = true;
+      }
+    }
+    return any;
+  };
+  // Towards an occluding rim S falls like sqrt(distance to the contour), so a few px inside it is
+  // at least twice the border's; across a cliff (a cut face, a plate's edge) it hardly changes.
+  // The least S a few px in, near the pixel, tells the two apart even at a corner where a cliff
+  // meets a rim.
+  constexpr int kProbe = 3;
+  auto rises_inwards = [&](cv::Point p) {
+    const double here = shading.at<float>(p);
+    double least = 2;
+    for (int dy = -kProbe - 1; dy <= kProbe + 1; ++dy) {
+      for (int dx = -kProbe - 1; dx <= kProbe + 1; ++dx) {
+        const cv::Point q(p.x + dx, p.y + dy);
+        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
+        const float d = inside_by.at<float>(q);
+        if (d >= kProbe - 0.5f && d <= kProbe + 1.0f)
+          least = std::min(least, double(shading.at<float>(q)));
+      }
+    }
+    return least > 1.5 ? true : least >= 1.5 * here;  // > 1.5: too thin to probe, keep the rim
+  };
+  std::vector<cv::Point> edge;
+  cv::findNonZero(border, edge);
+  for (const cv::Point& p : edge) {
+    if (shading.at<float>(p) < rim_shading && rises_inwards(p) && seed_outside(p.x, p.y)) {
+      has_rim[static_cast<std::size_t>(parts.at<int>(p))] = 1;
     }
   }
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (mask.at<unsigned char>(y, x) == 0) continue;
-      const int part = parts.at<int>(y, x);
-      if (has_rim[static_cast<std::size_t>(part)]) continue;
-      bool boundary = x == 0 || y == 0 || x == w - 1 || y == h - 1;
-      outside_neighbours(x, y, [&](cv::Point q) {
-        seeds.at<unsigned char>(q) = 255;
-        boundary = false;
-      });
-      // A part that fills the frame to its edge has its edge pixels as seeds.
-      if (boundary) seeds.at<unsigned char>(y, x) = 255;
-    }
+  for (const cv::Point& p : edge) {
+    if (has_rim[static_cast<std::size_t>(parts.at<int>(p))]) continue;
+    // A part that reaches the frame's edge with nothing outside has its edge pixels as seeds.
+    if (!seed_outside(p.x, p.y)) seeds.at<unsigned char>(p) = 255;
   }
   return seeds;
 }
 
-ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params) {
+namespace {
+
+// A paint whose brightest pixels stay below ~20 of 255 levels has too few 8-bit levels for its
+// shading to mean anything (black or nearly): read as shading, its noise would be slopes of up to
+// 1 / sfs_min_shading. The same holds for any pixel that dark away from the silhouette: black
+// print on a white or grey object has the chromaticity of its ground, so it shares its paint.
+// Near the silhouette dark pixels are the rim itself, where S really is that low.
+constexpr double kUnreadableAlbedo = 0.08;
+constexpr float kUnreadableValue = 20.0f / 255;
+constexpr float kRimWidth = 3.0f;  // px of the grid
+
+// The shading of unreadable pixels is filled in from the readable object pixels around them, by
+// normalised convolution at growing scales (a weighted mean, so it stays within the readable
+// values): a black label on a vase follows the vase; an object that is black all over comes out
+// flat, having shown no shape.
+void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask,
+                     const Materials& materials, const std::vector<double>& albedo) {
+  cv::Mat inside_by;
+  cv::distanceTransform(mask, inside_by, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::Mat unreadable = cv::Mat::zeros(mask.size(), CV_8U);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* l = materials.label.ptr<unsigned char>(y);
+    const auto* v = value.ptr<float>(y);
+    const auto* d = inside_by.ptr<float>(y);
+    auto* u = unreadable.ptr<unsigned char>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (m[x] == 0) continue;
+      if (albedo[l[x]] < kUnreadableAlbedo || (v[x] < kUnreadableValue && d[x] > kRimWidth)) {
+        u[x] = 255;
+      }
+    }
+  }
+  if (cv::countNonZero(unreadable) == 0) return;
+  cv::Mat known;
+  cv::bitwise_and(mask, ~unreadable, known);
+  known.convertTo(known, CV_32F, 1.0 / 255);
+  const cv::Mat weighted = shading.mul(known);
+  cv::Mat todo = unreadable.clone();
+  for (double sigma = 2; sigma <= 32 && cv::countNonZero(todo) > 0; sigma *= 2) {
+    cv::Mat sum, weight;
+    cv::GaussianBlur(weighted, sum, {0, 0}, sigma);
+    cv::GaussianBlur(known, weight, {0, 0}, sigma);
+    const cv::Mat reached = todo & (weight > 1e-3);
+    cv::Mat mean = sum / cv::max(weight, 1e-6);
+    mean.copyTo(shading, reached);
+    todo.setTo(0, reached);
+  }
+  shading.setTo(1, todo);  // nothing readable within reach: flat
+}
+
+// Every f-th pixel, the middle one of each f x f cell: a lower-resolution camera, with no pixel
+// mixing the object with the backdrop, so that a rim stays as dark as at full resolution.
+cv::Mat subsample(const cv::Mat& image, int f) {
+  const cv::Size small((image.cols + f - 1) / f, (image.rows + f - 1) / f);
+  cv::Mat out(small, image.type());
+  const std::size_t bytes = image.elemSize();
+  for (int y = 0; y < small.height; ++y) {
+    const auto* src = image.ptr<unsigned char>(std::min(y * f + f / 2, image.rows - 1));
+    auto* dst = out.ptr<unsigned char>(y);
+    for (int x = 0; x < small.width; ++x) {
+      const int sx = std::min(x * f + f / 2, image.cols - 1);
+      std::copy_n(src + sx * bytes, bytes, dst + x * bytes);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const Params& params) {
+  const int f = params.sfs_downsample;
+  const cv::Mat bgr = f > 1 ? subsample(full_bgr, f) : full_bgr;
+  const cv::Mat mask = f > 1 ? subsample(full_mask, f) : full_mask;
   ShadingDepth out;
   MaterialOptions options;
   options.max_materials = params.sfs_materials;
@@ -83,38 +176,37 @@ ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& pa
   const cv::Mat value = value_image(bgr);
   out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
-
-  cv::Mat grid_shading = out.shading, grid_mask = mask;
-  const int f = params.sfs_downsample;
-  if (f > 1) {
-    // Area averages of S over object pixels only, so that the backdrop's S = 1 does not flatten
-    // the rim; a coarse cell is object when most of it is.
-    const cv::Size small((mask.cols + f - 1) / f, (mask.rows + f - 1) / f);
+  fill_unreadable(out.shading, value, mask, out.materials, out.albedo);
+  const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading);
+  if (params.sfs_smooth > 0) {
+    // Near S = 1 the slope sqrt(1/S^2 - 1) is infinitely sensitive to S: noise of 1 % on a flat
+    // face reads as slopes of 0.14. S, unlike V, is continuous across paint borders, so it is
+    // what is smoothed; the mask-normalised blur keeps the backdrop's S = 1 out of the rim.
     cv::Mat inside, weighted, cover;
     mask.convertTo(inside, CV_32F, 1.0 / 255);
-    cv::resize(out.shading.mul(inside), weighted, small, 0, 0, cv::INTER_AREA);
-    cv::resize(inside, cover, small, 0, 0, cv::INTER_AREA);
-    grid_shading = weighted / cv::max(cover, 1e-6);
-    grid_mask = cover > 0.5;
+    cv::GaussianBlur(out.shading.mul(inside), weighted, {0, 0}, params.sfs_smooth / f);
+    cv::GaussianBlur(inside, cover, {0, 0}, params.sfs_smooth / f);
+    cv::Mat smoothed = weighted / cv::max(cover, 1e-6);
+    smoothed.copyTo(out.shading, mask);
   }
-  cv::Mat speed(grid_shading.size(), CV_32F);
+  cv::Mat speed(out.shading.size(), CV_32F);
   for (int y = 0; y < speed.rows; ++y) {
-    const auto* s = grid_shading.ptr<float>(y);
+    const auto* s = out.shading.ptr<float>(y);
     auto* v = speed.ptr<float>(y);
     for (int x = 0; x < speed.cols; ++x) {
       const double c = std::clamp(static_cast<double>(s[x]), params.sfs_min_shading, 1.0);
       v[x] = static_cast<float>(std::sqrt(1.0 / (c * c) - 1.0));
     }
   }
-  const cv::Mat seeds = rim_seeds(grid_shading, grid_mask, params.sfs_rim_shading);
-  out.depth = fast_marching(speed, grid_mask, seeds, f);
+  out.depth = fast_marching(speed, mask, seeds, f);
   return out;
 }
 
 double sample_depth(const cv::Mat& depth, cv::Point p, int downsample) {
-  if (downsample <= 1) return depth.at<float>(p);
-  // Pixel centres: full-res p covers [p, p + 1), its centre is at (p + 0.5) / f in grid units.
-  const double gx = (p.x + 0.5) / downsample - 0.5, gy = (p.y + 0.5) / downsample - 0.5;
+  const int f = std::max(1, downsample);
+  if (f == 1) return depth.at<float>(p);
+  // Grid point j sits on full-resolution pixel f j + f / 2 (see subsample).
+  const double gx = static_cast<double>(p.x - f / 2) / f, gy = static_cast<double>(p.y - f / 2) / f;
   const int x0 = std::clamp(static_cast<int>(std::floor(gx)), 0, depth.cols - 1);
   const int y0 = std::clamp(static_cast<int>(std::floor(gy)), 0, depth.rows - 1);
   const int x1 = std::min(x0 + 1, depth.cols - 1), y1 = std::min(y0 + 1, depth.rows - 1);

@@ -13,7 +13,7 @@
 namespace shadescan {
 
 struct ShadingDepth {
-  cv::Mat depth;  // CV_32F, px (the unit of x and y: the model comes out in true proportion)
+  cv::Mat depth;    // CV_32F, px (the unit of x and y: the model comes out in true proportion)
   cv::Mat shading;  // CV_32F, S in [sfs_min_shading, 1] inside the mask, 1 outside
   Materials materials;
   std::vector<double> albedo;  // per material, V units
@@ -27,18 +27,21 @@ cv::Mat value_image(const cv::Mat& bgr);
 cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials& materials,
                       const std::vector<double>& albedo, double min_shading);
 
-// Where the silhouette is an occluding rim, the surface turns away from the light and S at the
-// rim pixel is low: there z = 0 holds, and the backdrop pixel beyond it is a seed. Where S stays
-// high up to the silhouette, the object ends in a cliff of unknown height (a plate's edge, a
-// vase cut off at its mouth): no seed, so that no false z = 0 is propagated inwards. A connected
-// part of the mask with no rim at all (a plate) is seeded all round, fixing its free offset.
+// Where the silhouette is an occluding rim, the surface turns away from the light: S at the rim
+// pixel is low (below rim_shading) and rises like the square root of the distance inwards (at
+// least 1.5 times higher 3 px in). There z = 0 holds, and the backdrop pixel beyond is a seed.
+// Elsewhere the object ends in a cliff of unknown height (a plate's edge, a vase cut off at its
+// mouth): no seed, so that no false z = 0 is propagated inwards. A connected part of the mask
+// with no rim at all (a plate) is seeded all round, fixing its free offset.
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading);
 
-// The whole solve on bgr (CV_8UC3) inside mask, on a grid sub-sampled by params.sfs_downsample.
+// A paint too dark for 8-bit shading (albedo < 0.08), and any pixel below 20 of 255 more than
+// 3 px inside the silhouette, takes the shading of its surroundings.
+// The whole solve on bgr (CV_8UC3) inside mask, on every params.sfs_downsample-th pixel (the
+// middle one of each cell, not an average: averaging would mix a rim with the backdrop).
 ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params);
 
-// Bilinear sample of a depth map at pixel p of the full-resolution image, for a map computed on
-// a grid `downsample` times coarser.
+// Bilinear sample of a grid depth map at pixel p of the full-resolution image.
 double sample_depth(const cv::Mat& depth, cv::Point p, int downsample);
 
 }  // namespace shadescan

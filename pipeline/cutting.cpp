@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <opencv2/imgproc.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "seeded_rng.hpp"
 
@@ -27,7 +27,8 @@ Clusters cluster_colors(const cv::Mat& bgr, const cv::Mat& mask,
   const cv::Rect box = cv::boundingRect(mask);
   const int area = std::max(1, cv::countNonZero(mask(box)));
   const int stride = std::max(
-      1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(area) / params.kmeans_samples))));
+      1,
+      static_cast<int>(std::floor(std::sqrt(static_cast<double>(area) / params.kmeans_samples))));
   std::vector<cv::Vec3f> picked;
   picked.reserve(static_cast<std::size_t>(area / (stride * stride) + 16));
   for (int y = box.y; y < box.y + box.height; y += stride) {

@@ -23,12 +23,15 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   const int W = w + 2, H = h + 2;
   std::vector<float> z(static_cast<std::size_t>(W) * H, kFar);
   std::vector<char> settled(z.size(), 0);
-  std::vector<char> open(z.size(), 0);  // solved for: inside the mask and not a seed
+  std::vector<char> open(z.size(), 0);      // solved for: inside the mask and not a seed
+  std::vector<float> cost(z.size(), 0.0f);  // F times the grid spacing
   for (int y = 0; y < h; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* s = seeds.ptr<unsigned char>(y);
+    const auto* f = speed.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y + 1) * W + (x + 1);
+      cost[i] = static_cast<float>(f[x] * spacing);
       if (s[x] != 0) {
         z[i] = 0;
         settled[i] = 1;
@@ -38,17 +41,27 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
     }
   }
 
-  auto cost = [&](std::size_t i) {
-    const int x = static_cast<int>(i % W) - 1, y = static_cast<int>(i / W) - 1;
-    return static_cast<double>(speed.at<float>(y, x)) * spacing;
-  };
   // The upwind quadratic (z - a)^2 + (z - b)^2 = f^2 over the smaller settled neighbour of each
-  // axis; where the two differ by more than f, only the smaller one is upwind.
+  // axis; where the two differ by more than f, only the smaller one is upwind. f is the mean of
+  // the slope here and at the upwind neighbours (the trapezoid rule): the slope changes fastest
+  // near a rim, where the value at one end alone underestimates the rise. A seed has no slope of
+  // its own and lends the pixel's.
   auto solve = [&](std::size_t i) {
-    const double a = std::min(settled[i - 1] ? z[i - 1] : kFar, settled[i + 1] ? z[i + 1] : kFar);
-    const double b = std::min(settled[i - W] ? z[i - W] : kFar, settled[i + W] ? z[i + W] : kFar);
-    const double f = cost(i);
-    if (std::isinf(a) || std::isinf(b) || std::abs(a - b) >= f) return std::min(a, b) + f;
+    auto upwind = [&](std::size_t p, std::size_t q) {
+      const double zp = settled[p] ? z[p] : kFar, zq = settled[q] ? z[q] : kFar;
+      return zp <= zq ? std::make_pair(zp, p) : std::make_pair(zq, q);
+    };
+    const auto [a, ia] = upwind(i - 1, i + 1);
+    const auto [b, ib] = upwind(i - W, i + W);
+    auto slope_at = [&](std::size_t j) { return open[j] ? cost[j] : cost[i]; };
+    if (std::isinf(b) || (!std::isinf(a) && b - a >= 0.5 * (cost[i] + slope_at(ia)))) {
+      return a + 0.5 * (cost[i] + slope_at(ia));
+    }
+    if (std::isinf(a) || a - b >= 0.5 * (cost[i] + slope_at(ib))) {
+      return b + 0.5 * (cost[i] + slope_at(ib));
+    }
+    const double f = 0.5 * cost[i] + 0.25 * (slope_at(ia) + slope_at(ib));
+    if (std::abs(a - b) >= f) return std::min(a, b) + f;
     return 0.5 * (a + b + std::sqrt(2 * f * f - (a - b) * (a - b)));
   };
 

@@ -56,8 +56,7 @@ double outlier_share(const cv::Mat& samples, const cv::Mat& labels, const cv::Ma
                      double tolerance) {
   int far = 0;
   for (int i = 0; i < samples.rows; ++i) {
-    const cv::Vec2f d =
-        samples.at<cv::Vec2f>(i) - centres.at<cv::Vec2f>(labels.at<int>(i));
+    const cv::Vec2f d = samples.at<cv::Vec2f>(i) - centres.at<cv::Vec2f>(labels.at<int>(i));
     if (d.dot(d) > tolerance * tolerance) ++far;
   }
   return static_cast<double>(far) / std::max(1, samples.rows);
@@ -80,7 +79,7 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
       SeededRng seeded(options.seed);
       cv::kmeans(samples, k, labels,
                  cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 1e-4),
-                 /*attempts=*/2, cv::KMEANS_PP_CENTERS, found);
+                 /*attempts=*/1, cv::KMEANS_PP_CENTERS, found);
     }
     const cv::Mat as_points = found.reshape(2, k);  // k x 2 floats -> k points
     centres.assign(as_points.begin<cv::Vec2f>(), as_points.end<cv::Vec2f>());

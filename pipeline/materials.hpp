@@ -27,6 +27,7 @@ struct MaterialOptions {
 // centre (or k = max_materials): the number of paints is not known in advance. Every object
 // pixel then takes the nearest centre; dark pixels too, whose colour is mostly noise, which
 // matters little since their shading is near 0 whatever their albedo.
-Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask, const MaterialOptions& options);
+Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
+                            const MaterialOptions& options);
 
 }  // namespace shadescan

@@ -200,8 +200,7 @@ PlanarMesh triangulate(const VertexSet& vertices) {
   auto index_of = [&](Cdt::Vertex_handle v) {
     if (v->info() < 0) {
       v->info() = static_cast<int>(m.points.size());
-      m.points.emplace_back(static_cast<float>(v->point().x()),
-                            static_cast<float>(v->point().y()));
+      m.points.emplace_back(static_cast<float>(v->point().x()), static_cast<float>(v->point().y()));
     }
     return v->info();
   };

@@ -27,8 +27,8 @@ void flat_regions_stage(const cv::Mat&, const Params&, Reconstruction& r) {
 }
 
 void cutting_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
-  r.clusters = cluster_colors(bgr, r.outline.mask, r.color, params,
-                              parse_intensity(params.intensity));
+  r.clusters =
+      cluster_colors(bgr, r.outline.mask, r.color, params, parse_intensity(params.intensity));
   const int brightest = r.clusters.brightest();
   // Delta is measured on the depths as the earlier stages left them (after the flat-region
   // search), the order of Section IV-D.
@@ -88,20 +88,28 @@ constexpr Stage kColorSfs{"color_sfs", color_sfs_stage};
 
 const std::vector<Mode>& modes() {
   static const std::vector<Mode> all = {
-      {"paper", "Sintunata & Aoki 2015: HSV V, flat-region search, cutting, median smoothing",
-       IntensityKind::value, {kIntensity, kFlatRegions, kCutting, kMedianSmooth}},
-      {"value", "HSV V as depth, nothing else (the paper's Fig. 5)", IntensityKind::value,
+      {"paper",
+       "Sintunata & Aoki 2015: HSV V, flat-region search, cutting, median smoothing",
+       IntensityKind::value,
+       {kIntensity, kFlatRegions, kCutting, kMedianSmooth}},
+      {"value",
+       "HSV V as depth, nothing else (the paper's Fig. 5)",
+       IntensityKind::value,
        {kIntensity}},
-      {"gray", "RGB grey as depth, nothing else (Eq. 1 on the grey image)", IntensityKind::gray,
+      {"gray",
+       "RGB grey as depth, nothing else (Eq. 1 on the grey image)",
+       IntensityKind::gray,
        {kIntensity}},
       {"tsai-shah",
        "Tsai & Shah 1994: linear approximation of the reflectance, light at the camera, one "
        "albedo (sfs_iterations)",
-       IntensityKind::value, {kIntensity, kTsaiShah}},
+       IntensityKind::value,
+       {kIntensity, kTsaiShah}},
       {"color-sfs",
        "paints by chromaticity, shading = V / paint albedo, eikonal |grad z| = sqrt(1/S^2 - 1) "
        "by fast marching from the silhouette (depth in px)",
-       IntensityKind::value, {kIntensity, kColorSfs}},
+       IntensityKind::value,
+       {kIntensity, kColorSfs}},
   };
   return all;
 }

@@ -41,11 +41,11 @@ std::int64_t parse_integer(std::string_view key, std::string_view value, std::in
   return out;
 }
 
-
+// The shortest text that reads back as the same double: 0.03, not 0.029999999999999999.
 std::string text(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
 }
 
 // One row per key: its help, how to parse it into Params and how to print it back. Keeping all
@@ -99,10 +99,11 @@ const std::vector<Field>& fields() {
                  [](const Params& p) { return p.mode; }});
     real("canny_low", "Canny lower hysteresis threshold", &Params::canny_low, 0, 10000);
     real("canny_high", "Canny upper hysteresis threshold", &Params::canny_high, 0, 10000);
-    integer("dilate_iterations", "3x3 dilations closing gaps in the edges", &Params::dilate_iterations,
-            0, 50);
+    integer("dilate_iterations", "3x3 dilations closing gaps in the edges",
+            &Params::dilate_iterations, 0, 50);
     integer("max_objects", "objects kept, largest first", &Params::max_objects, 1, 1000);
-    real("dp_epsilon", "Douglas-Peucker tolerance of the outline, px", &Params::dp_epsilon, 0.1, 100);
+    real("dp_epsilon", "Douglas-Peucker tolerance of the outline, px", &Params::dp_epsilon, 0.1,
+         100);
     integer("grid_step", "spacing of interior vertices, px", &Params::grid_step, 2, 1000);
     choice("intensity", "auto | value (HSV V) | gray (RGB grey)", &Params::intensity,
            {"auto", "value", "gray"});
@@ -110,8 +111,8 @@ const std::vector<Field>& fields() {
     integer("kmeans_k", "colour clusters of the cutting step", &Params::kmeans_k, 2, 16);
     f.push_back({{"kmeans_seed", "seed of the k-means initialisation"},
                  [](Params& p, std::string_view v) {
-                   p.kmeans_seed = static_cast<std::uint64_t>(
-                       parse_integer("kmeans_seed", v, 0, std::numeric_limits<std::int64_t>::max()));
+                   p.kmeans_seed = static_cast<std::uint64_t>(parse_integer(
+                       "kmeans_seed", v, 0, std::numeric_limits<std::int64_t>::max()));
                  },
                  [](const Params& p) { return std::to_string(p.kmeans_seed); }});
     integer("kmeans_samples", "object pixels sampled for k-means", &Params::kmeans_samples, 16,
@@ -120,7 +121,8 @@ const std::vector<Field>& fields() {
            "global: one delta for the whole brightest cluster (the paper); local: one delta per "
            "connected bright region, from its own border edges",
            &Params::cutting, {"global", "local"});
-    real("median_radius", "search circle of the median filter, px", &Params::median_radius, 0, 10000);
+    real("median_radius", "search circle of the median filter, px", &Params::median_radius, 0,
+         10000);
     integer("sfs_iterations", "tsai-shah: Jacobi iterations of the Newton step",
             &Params::sfs_iterations, 1, 100000);
     real("sfs_min_shading", "shape from shading: least shading S (caps the slope)",
@@ -133,6 +135,8 @@ const std::vector<Field>& fields() {
          &Params::sfs_chroma_tolerance, 1e-4, 1);
     real("sfs_albedo_percentile", "color-sfs: percentile of a paint's shading taken as 1",
          &Params::sfs_albedo_percentile, 50, 100);
+    real("sfs_smooth", "color-sfs: Gaussian sigma on the shading against noise, px (0 = off)",
+         &Params::sfs_smooth, 0, 20);
     real("sfs_rim_shading",
          "color-sfs: silhouette pixels with S below this are rims (z = 0), others cliffs",
          &Params::sfs_rim_shading, 0, 1);

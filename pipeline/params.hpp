@@ -15,7 +15,7 @@ struct Params {
   // Contour (Section IV-A).
   double canny_low = 50;
   double canny_high = 150;
-  int dilate_iterations = 1;  // 3x3 dilations that close gaps in the Canny edges
+  int dilate_iterations = 2;  // 3x3 dilations closing gaps of up to 4 px in the Canny edges
   int max_objects = 1;        // the paper reconstructs one object; more is our extension
 
   // Vertices (Section IV-B).
@@ -26,19 +26,20 @@ struct Params {
   std::string intensity = "auto";  // "auto" (the mode's), "value" (HSV V) or "gray" (RGB grey)
   double depth_scale = 100;        // intensity 0..1 times this is the depth
   int kmeans_k = 3;
-  std::uint64_t kmeans_seed = 1;  // fixed so that one image always gives one model
-  int kmeans_samples = 4096;      // object pixels sampled for clustering (cost is per sample)
+  std::uint64_t kmeans_seed = 1;   // fixed so that one image always gives one model
+  int kmeans_samples = 4096;       // object pixels sampled for clustering (cost is per sample)
   std::string cutting = "global";  // "global" (the paper) or "local": a delta per bright region
   double median_radius = 15;       // px, image plane
 
   // Shape from shading (modes tsai-shah and color-sfs; issue 5).
-  int sfs_iterations = 200;            // tsai-shah: Jacobi iterations
+  int sfs_iterations = 100;            // tsai-shah: Jacobi iterations
   double sfs_min_shading = 0.02;       // S is clamped to [this, 1]: |grad z| <= 50
-  int sfs_downsample = 1;              // color-sfs: fast marching on a grid this much coarser
+  int sfs_downsample = 2;              // color-sfs: fast marching on a grid this much coarser
   int sfs_materials = 8;               // color-sfs: most paints told apart by chromaticity
   double sfs_chroma_tolerance = 0.03;  // color-sfs: chromaticity spread within one paint
   double sfs_albedo_percentile = 99;   // color-sfs: this percentile of a paint's S is 1
-  double sfs_rim_shading = 0.35;       // color-sfs: silhouette pixels darker than this are rims
+  double sfs_smooth = 0;               // color-sfs: Gaussian sigma (px) on S against noise; 0 = off
+  double sfs_rim_shading = 0.5;        // color-sfs: silhouette pixels darker than this may be rims
 
   // Input bounds, checked from the image header before any decoding.
   std::int64_t max_pixels = 50'000'000;

@@ -28,7 +28,8 @@ cv::Mat as_bgr8(const cv::Mat& image) {
   if (image.empty()) throw Error(ErrorKind::bad_input, "the image is empty");
   if (image.depth() != CV_8U) throw Error(ErrorKind::bad_input, "the image is not 8-bit");
   switch (image.channels()) {
-    case 3: return image;
+    case 3:
+      return image;
     case 1: {
       cv::Mat out;
       cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
@@ -39,7 +40,8 @@ cv::Mat as_bgr8(const cv::Mat& image) {
       cv::cvtColor(image, out, cv::COLOR_BGRA2BGR);
       return out;
     }
-    default: throw Error(ErrorKind::bad_input, "the image has an unsupported channel count");
+    default:
+      throw Error(ErrorKind::bad_input, "the image has an unsupported channel count");
   }
 }
 
@@ -65,8 +67,9 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
   r.outline = mask.empty() ? find_outline(bgr, effective) : outline_from_mask(mask, effective);
   clock.lap("contour");
   if (r.outline.components.empty()) {
-    throw Error(ErrorKind::no_object, mask.empty() ? "no object found: the image has no closed outline"
-                                                   : "no object found: the mask is empty");
+    throw Error(ErrorKind::no_object, mask.empty()
+                                          ? "no object found: the image has no closed outline"
+                                          : "no object found: the mask is empty");
   }
   const VertexSet vertices = generate_vertices(r.outline, effective);
   clock.lap("vertices");

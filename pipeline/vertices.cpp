@@ -123,10 +123,10 @@ VertexSet generate_vertices(const Outline& outline, const Params& params) {
         const cv::Point2f p(static_cast<float>(x), static_cast<float>(y));
         if (near_ring.near(p)) continue;
         if (!mask_decides) {
-          const bool inside =
-              cv::pointPolygonTest(r.outer, p, false) > 0 &&
-              std::none_of(r.holes.begin(), r.holes.end(),
-                           [&](const auto& h) { return cv::pointPolygonTest(h, p, false) >= 0; });
+          const bool inside = cv::pointPolygonTest(r.outer, p, false) > 0 &&
+                              std::none_of(r.holes.begin(), r.holes.end(), [&](const auto& h) {
+                                return cv::pointPolygonTest(h, p, false) >= 0;
+                              });
           if (!inside) continue;
         }
         v.points.push_back(p);

@@ -11,7 +11,24 @@ set(SHADESCAN_TEST_PROPERTIES
   ENVIRONMENT "SHADESCAN_BINARY_DIR=${PROJECT_BINARY_DIR}"
   ENVIRONMENT_MODIFICATION "SHADESCAN_SOURCE_DIR=set:${PROJECT_SOURCE_DIR}")
 
-foreach(dir pipeline synth capture camera fakev4l2 config daemon cli)
+# One test executable per test_*.cpp of the calling folder, named <prefix>_<file>, linked to the
+# libraries given; a test file named *_cli runs the `shadescan` binary, so it is built first.
+function(shadescan_add_tests prefix)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+  foreach(src ${sources})
+    get_filename_component(name ${src} NAME_WE)
+    set(target ${prefix}_${name})
+    add_executable(${target} ${src})
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main shadescan_warnings)
+    if(name MATCHES "_cli")
+      add_dependencies(${target} shadescan)
+    endif()
+    gtest_discover_tests(${target} PROPERTIES ${SHADESCAN_TEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+foreach(dir pipeline synth eval render capture camera fakev4l2 config daemon cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -17,6 +17,9 @@ struct V4l2Options {
   int fps = 30;
   int buffers = 4;
   int timeout_ms = 1000;
+  // Reopen back-off after a loss: doubles from min to max, reset by the first good frame.
+  int reconnect_min_ms = 100;
+  int reconnect_max_ms = 2000;
 };
 
 struct LibcameraOptions {

@@ -12,14 +12,10 @@
 namespace shadescan {
 namespace {
 
-using test::CommandResult;
 using test::TempDir;
 namespace fs = std::filesystem;
 
-CommandResult shadescan_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), test::binary_path("cli/shadescan").string());
-  return test::run_command(args);
-}
+using test::run_shadescan;
 
 class ReconstructCli : public ::testing::Test {
  protected:
@@ -43,7 +39,7 @@ class ReconstructCli : public ::testing::Test {
     return dir_ / name;
   }
   void expect_fails_with(int code, std::vector<std::string> args) {
-    const auto r = shadescan_cli(args);
+    const auto r = run_shadescan(args);
     EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_FALSE(r.err.empty());
     EXPECT_EQ(outputs(), std::vector<std::string>{}) << "a failed run left files behind";
@@ -57,12 +53,12 @@ class ReconstructCli : public ::testing::Test {
 TEST_F(ReconstructCli, WritesEveryFormat) {
   for (const std::string ext : {"om", "ply", "stl"}) {
     const auto out = dir_ / ("model." + ext);
-    const auto r = shadescan_cli({"reconstruct", image_.string(), "-o", out.string()});
+    const auto r = run_shadescan({"reconstruct", image_.string(), "-o", out.string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.err, "") << "stderr must stay clean (OpenMesh chatter)";
     EXPECT_GT(fs::file_size(out), 1000u) << ext;
   }
-  const auto r = shadescan_cli({"reconstruct", image_.string(), "-o", (dir_ / "m.obj").string()});
+  const auto r = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "m.obj").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(outputs(), (std::vector<std::string>{"m.mtl", "m.obj", "m.png", "model.om", "model.ply",
                                                  "model.stl"}));
@@ -70,8 +66,7 @@ TEST_F(ReconstructCli, WritesEveryFormat) {
 
 TEST_F(ReconstructCli, OmModelMatchesTheJsonSummary) {
   const auto out = dir_ / "model.om";
-  const auto r =
-      shadescan_cli({"reconstruct", image_.string(), "-o", out.string(), "--json"});
+  const auto r = run_shadescan({"reconstruct", image_.string(), "-o", out.string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const Model m = read_model(out);
@@ -88,9 +83,9 @@ TEST_F(ReconstructCli, OmModelMatchesTheJsonSummary) {
 }
 
 TEST_F(ReconstructCli, ModeAndSetChangeTheResult) {
-  const auto a = shadescan_cli({"reconstruct", image_.string(), "-o", (dir_ / "a.om").string(),
+  const auto a = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "a.om").string(),
                                 "--mode", "value", "--json"});
-  const auto b = shadescan_cli({"reconstruct", image_.string(), "-o", (dir_ / "b.om").string(),
+  const auto b = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "b.om").string(),
                                 "--set", "grid_step=20", "--set", "dp_epsilon=3", "--json"});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
@@ -106,7 +101,7 @@ TEST_F(ReconstructCli, MaskReplacesTheContour) {
   const auto mask_path = dir_ / "mask.png";
   ASSERT_TRUE(cv::imwrite(mask_path.string(), mask));
   inputs_.insert("mask.png");
-  const auto r = shadescan_cli({"reconstruct", image_.string(), "-o", (dir_ / "m.ply").string(),
+  const auto r = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "m.ply").string(),
                                 "--mask", mask_path.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Model m = read_model(dir_ / "m.ply");
@@ -133,9 +128,10 @@ TEST_F(ReconstructCli, BadInputsExitThree) {
   const std::string bytes(png.begin(), png.end());
   expect_fails_with(3, {"reconstruct", (dir_ / "missing.png").string(), "-o", out});
   expect_fails_with(3, {"reconstruct", input("empty.png", "").string(), "-o", out});
-  expect_fails_with(3, {"reconstruct", input("text.png", "hello, not an image\n").string(), "-o", out});
-  expect_fails_with(3, {"reconstruct", input("cut.png", bytes.substr(0, bytes.size() / 2)).string(),
-                        "-o", out});
+  expect_fails_with(
+      3, {"reconstruct", input("text.png", "hello, not an image\n").string(), "-o", out});
+  expect_fails_with(
+      3, {"reconstruct", input("cut.png", bytes.substr(0, bytes.size() / 2)).string(), "-o", out});
   expect_fails_with(3, {"reconstruct", image_.string(), "-o", out, "--set", "max_pixels=300000"});
   expect_fails_with(3, {"reconstruct", dir_.path().string(), "-o", out});
 }
@@ -148,9 +144,9 @@ TEST_F(ReconstructCli, BlankImageExitsFour) {
 }
 
 TEST_F(ReconstructCli, HelpForEveryCommand) {
-  for (const auto& args : std::vector<std::vector<std::string>>{{"--help"},
-                                                                {"reconstruct", "--help"}}) {
-    const auto r = shadescan_cli(args);
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"--help"}, {"reconstruct", "--help"}}) {
+    const auto r = run_shadescan(args);
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
   }

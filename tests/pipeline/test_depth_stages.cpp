@@ -55,8 +55,8 @@ TEST(FlatRegions, PlateauTakesTheMeanOfItsDifferingNeighbours) {
   PlanarMesh m;
   m.points.resize(7);
   m.faces = {{0, 1, 2}, {1, 3, 2}, {0, 2, 4}, {1, 5, 3}, {4, 2, 6}};
-  m.edges = {{0, 1}, {0, 2}, {1, 2}, {1, 3}, {2, 3}, {0, 4}, {2, 4},
-             {1, 5}, {3, 5}, {2, 6}, {4, 6}};
+  m.edges = {{0, 1}, {0, 2}, {1, 2}, {1, 3}, {2, 3}, {0, 4},
+             {2, 4}, {1, 5}, {3, 5}, {2, 6}, {4, 6}};
   const std::vector<double> level{50, 50, 50, 50, 30, 60, 80};
   const auto depth = flat_regions(m, level);
   // Edges leaving the plateau: 0-4 (30), 2-4 (30), 1-5 (60), 3-5 (60), 2-6 (80).

@@ -1,7 +1,8 @@
 // The whole pipeline on the paper's synthetic scenes, against their true depth.
 #include <gtest/gtest.h>
 
-#include <numeric>
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/error.hpp"
@@ -21,27 +22,6 @@ std::vector<double> true_depth_at_vertices(const synth::Scene& s, const Reconstr
   std::vector<double> out;
   for (const auto& q : r.pixels) out.push_back(s.depth.at<float>(q));
   return out;
-}
-
-// RMSE after the least-squares affine fit a*d + b (shading fixes no absolute scale), over the
-// range of the true depth.
-double nrmse(const std::vector<double>& model, const std::vector<double>& truth) {
-  const double n = static_cast<double>(model.size());
-  const double mx = std::accumulate(model.begin(), model.end(), 0.0) / n;
-  const double my = std::accumulate(truth.begin(), truth.end(), 0.0) / n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < model.size(); ++i) {
-    sxx += (model[i] - mx) * (model[i] - mx);
-    sxy += (model[i] - mx) * (truth[i] - my);
-  }
-  const double a = sxx > 0 ? sxy / sxx : 0, b = my - a * mx;
-  double se = 0;
-  for (std::size_t i = 0; i < model.size(); ++i) {
-    const double e = a * model[i] + b - truth[i];
-    se += e * e;
-  }
-  const auto [lo, hi] = std::minmax_element(truth.begin(), truth.end());
-  return std::sqrt(se / n) / (*hi - *lo);
 }
 
 struct PlateAndTop {
@@ -86,16 +66,32 @@ TEST(EndToEnd, Figure2PaperModeLowersThePlate) {
   EXPECT_LT(m.plate, m.top - 15) << "plate " << m.plate << " top " << m.top;
 }
 
-TEST(EndToEnd, Figure2PaperModeIsThreeTimesCloserToTheTruth) {
+TEST(EndToEnd, ColorSfsRaisesTheCapAboveThePlateByItsHeightInPx) {
+  // The cap is 0.2 u = 96 px high at 640x480; color-sfs depths are in px.
   const auto scene = synth::sphere_plate();
-  const auto value = run(scene, "value");
-  const auto paper = run(scene, "paper");
-  const double e_value = nrmse(value.depth, true_depth_at_vertices(scene, value));
-  const double e_paper = nrmse(paper.depth, true_depth_at_vertices(scene, paper));
-  RecordProperty("nrmse_value", std::to_string(e_value));
-  RecordProperty("nrmse_paper", std::to_string(e_paper));
-  EXPECT_LT(e_paper * 3, e_value) << "value " << e_value << " paper " << e_paper;
+  const auto r = run(scene, "color-sfs");
+  const auto m = plate_and_top(scene, r);
+  EXPECT_NEAR(m.top - m.plate, 96.0, 10.0) << "plate " << m.plate << " top " << m.top;
 }
+
+TEST(EndToEnd, ShapeFromShadingModesGiveFiniteDepthsOnEveryScene) {
+  for (const char* mode : {"tsai-shah", "color-sfs"}) {
+    for (const auto& name : synth::scene_names()) {
+      const auto scene = synth::make_scene(name);
+      Params p;
+      p.mode = mode;
+      p.max_objects = name == "two-objects" ? 2 : 1;
+      const auto r = reconstruct(scene.image, p, {});
+      ASSERT_EQ(r.depth.size(), r.mesh.points.size());
+      const auto [lo, hi] = std::minmax_element(r.depth.begin(), r.depth.end());
+      EXPECT_TRUE(std::isfinite(*lo) && std::isfinite(*hi)) << mode << " " << name;
+      EXPECT_GT(*hi - *lo, 5.0) << mode << " " << name;
+    }
+  }
+}
+
+// The NRMSE targets (paper 3x better than value here, color-sfs) are asserted with the
+// benchmark's own metric in tests/eval/test_mode_ordering.cpp.
 
 TEST(EndToEnd, SilhouetteMatchesTheTrueMask) {
   for (const auto& name : synth::scene_names()) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/outline.hpp"
@@ -45,6 +47,34 @@ TEST(Outline, DilationClosesAGapInTheEdge) {
   const Outline o = find_outline(image, p);
   ASSERT_EQ(o.components.size(), 1u);
   EXPECT_NEAR(o.components[0].area, CV_PI * 70 * 70, 0.05 * CV_PI * 70 * 70);
+}
+
+TEST(Outline, InkDrawingOnWhiteIsFilled) {
+  // A hand-drawn looking outline: thin dark strokes on paper, with small breaks, saved as JPEG.
+  cv::Mat paper(240, 320, CV_8UC3, cv::Scalar(245, 248, 250));
+  std::vector<cv::Point> star;
+  for (int i = 0; i < 10; ++i) {
+    const double a = CV_PI * i / 5, r = i % 2 ? 45 : 100;
+    star.emplace_back(160 + static_cast<int>(r * std::sin(a)),
+                      125 - static_cast<int>(r * std::cos(a)));
+  }
+  for (int i = 0; i < 10; ++i) {
+    const cv::Point a = star[i], b = star[(i + 1) % 10];
+    const cv::Point gap = a + (b - a) * 0.5, before = gap - (b - a) * 0.04;
+    cv::line(paper, a, before, cv::Scalar(40, 40, 40), 2, cv::LINE_AA);  // a break of about 5 px
+    cv::line(paper, gap + (b - a) * 0.04, b, cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+  }
+  std::vector<unsigned char> jpeg;
+  cv::imencode(".jpg", paper, jpeg, {cv::IMWRITE_JPEG_QUALITY, 85});
+  const cv::Mat photo = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+
+  // Two 3x3 dilations (the default) bridge the breaks; one would not.
+  const Outline o = find_outline(photo, Params{});
+  ASSERT_EQ(o.components.size(), 1u);
+  cv::Mat truth = cv::Mat::zeros(paper.size(), CV_8U);
+  cv::fillPoly(truth, std::vector<std::vector<cv::Point>>{star}, cv::Scalar(255));
+  EXPECT_GT(iou(o.mask, truth), 0.9);
+  EXPECT_EQ(o.mask.at<unsigned char>(125, 160), 255) << "the inside of the drawing is object";
 }
 
 TEST(Outline, BlankImageHasNoObject) {

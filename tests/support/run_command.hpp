@@ -67,4 +67,10 @@ inline CommandResult run_command(const std::vector<std::string>& args) {
   return result;
 }
 
+// The `shadescan` command line tool with these arguments.
+inline CommandResult run_shadescan(std::vector<std::string> args) {
+  args.insert(args.begin(), binary_path("cli/shadescan").string());
+  return run_command(args);
+}
+
 }  // namespace shadescan::test

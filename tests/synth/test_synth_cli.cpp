@@ -1,10 +1,6 @@
 // The built `shadescan synth` binary: writes what the library renders, and exits 2 on usage
 // errors without leaving files behind.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -12,71 +8,38 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "support/run_command.hpp"
+#include "support/temp_dir.hpp"
 #include "synth/scene.hpp"
-
-extern char** environ;
 
 namespace shadescan::synth {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path cli_path() {
-  const char* dir = std::getenv("SHADESCAN_BINARY_DIR");
-  return fs::path(dir ? dir : ".") / "cli" / "shadescan";
-}
+fs::path cli_path() { return test::binary_path("cli/shadescan"); }
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-// Runs the CLI with stdout and stderr captured to files in `dir`.
-CliRun run_cli(const fs::path& dir, std::vector<std::string> args) {
+// Runs the CLI with stdout and stderr captured.
+test::CommandResult run_cli(std::vector<std::string> args) {
   args.insert(args.begin(), cli_path().string());
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const fs::path out = dir / "stdout.txt";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, (dir / "stderr.txt").c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  CliRun run;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  std::ifstream in(out);
-  std::stringstream text;
-  text << in.rdbuf();
-  run.out = text.str();
-  return run;
+  return test::run_command(args);
 }
 
 class SynthCli : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(cli_path())) << cli_path() << " not built";
-    dir_ = fs::temp_directory_path() /
-           ("shadescan-synth-cli-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "out");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string out(const char* name) const { return (dir_ / "out" / name).string(); }
   bool out_empty() const { return fs::is_empty(dir_ / "out"); }
-  fs::path dir_;
+  test::TempDir dir_;
 };
 
 TEST_F(SynthCli, WritesImageDepthAndMaskOfTheScene) {
-  const CliRun run = run_cli(dir_, {"synth", "lettered-dome", "-o", out("d.png"), "--depth",
-                                    out("d.tiff"), "--mask", out("m.png"), "--size", "320x240"});
+  const test::CommandResult run =
+      run_cli({"synth", "lettered-dome", "-o", out("d.png"), "--depth", out("d.tiff"), "--mask",
+               out("m.png"), "--size", "320x240"});
   ASSERT_EQ(run.exit_code, 0);
   const Scene expected = make_scene("lettered-dome", cv::Size(320, 240));
   const cv::Mat image = cv::imread(out("d.png"), cv::IMREAD_UNCHANGED);
@@ -96,11 +59,10 @@ TEST_F(SynthCli, WritesImageDepthAndMaskOfTheScene) {
 }
 
 TEST_F(SynthCli, DefaultSizeIs640x480AndOffsetMovesTheObject) {
-  ASSERT_EQ(
-      run_cli(dir_, {"synth", "vase", "-o", out("a.png"), "--mask", out("a_mask.png")}).exit_code,
-      0);
-  ASSERT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("b.png"), "--mask", out("b_mask.png"),
-                           "--offset", "10,0"})
+  ASSERT_EQ(run_cli({"synth", "vase", "-o", out("a.png"), "--mask", out("a_mask.png")}).exit_code,
+            0);
+  ASSERT_EQ(run_cli({"synth", "vase", "-o", out("b.png"), "--mask", out("b_mask.png"), "--offset",
+                     "10,0"})
                 .exit_code,
             0);
   const cv::Mat a = cv::imread(out("a_mask.png"), cv::IMREAD_UNCHANGED);
@@ -110,30 +72,28 @@ TEST_F(SynthCli, DefaultSizeIs640x480AndOffsetMovesTheObject) {
 }
 
 TEST_F(SynthCli, ListsScenes) {
-  const CliRun run = run_cli(dir_, {"synth", "--list"});
+  const test::CommandResult run = run_cli({"synth", "--list"});
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_EQ(run.out, "sphere-plate\nlettered-dome\nvase\npatches\nconcave\ntwo-objects\n");
-  EXPECT_EQ(run_cli(dir_, {"synth", "--help"}).exit_code, 0);
+  EXPECT_EQ(run_cli({"synth", "--help"}).exit_code, 0);
 }
 
 TEST_F(SynthCli, UsageErrorsExit2AndWriteNothing) {
-  EXPECT_EQ(run_cli(dir_, {"synth", "teapot", "-o", out("t.png")}).exit_code, 2);
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--size", "640"}).exit_code, 2);
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--size", "0x480"}).exit_code, 2);
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--size", "64x48junk"}).exit_code,
-            2);
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--depth", out("d.jpg")}).exit_code,
-            2);
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--noise", "-1"}).exit_code, 2);
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase"}).exit_code, 2);  // no -o
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--bogus"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "teapot", "-o", out("t.png")}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--size", "640"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--size", "0x480"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--size", "64x48junk"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--depth", out("d.jpg")}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--noise", "-1"}).exit_code, 2);
+  EXPECT_EQ(run_cli({"synth", "vase"}).exit_code, 2);  // no -o
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--bogus"}).exit_code, 2);
   EXPECT_TRUE(out_empty());
 }
 
 TEST_F(SynthCli, AnUnwritableOutputExits5AndLeavesEveryOutputAsItWas) {
   { std::ofstream(out("v.png")) << "old"; }
-  EXPECT_EQ(run_cli(dir_, {"synth", "vase", "-o", out("v.png"), "--depth", out("v.tiff"), "--mask",
-                           (dir_ / "missing" / "m.png").string()})
+  EXPECT_EQ(run_cli({"synth", "vase", "-o", out("v.png"), "--depth", out("v.tiff"), "--mask",
+                     (dir_ / "missing" / "m.png").string()})
                 .exit_code,
             5);
   std::ifstream in(out("v.png"));

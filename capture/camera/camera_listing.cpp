@@ -1,0 +1,78 @@
+#include "camera_listing.hpp"
+
+#include <fcntl.h>
+
+#include <libcamera/camera.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+#include "camera_manager.hpp"
+#include "capture/owned_fd.hpp"
+#include "pipeline/error.hpp"
+
+namespace shadescan {
+namespace {
+
+int node_number(const std::string& name) {
+  const std::string digits = name.substr(std::string{"video"}.size());
+  return digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)
+             ? -1
+             : std::atoi(digits.c_str());
+}
+
+}  // namespace
+
+std::vector<std::string> v4l2_node_paths() {
+  std::vector<std::pair<int, std::string>> nodes;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("video", 0) == 0 && node_number(name) >= 0) {
+      nodes.emplace_back(node_number(name), entry.path().string());
+    }
+  }
+  std::sort(nodes.begin(), nodes.end());
+  std::vector<std::string> paths;
+  for (auto& node : nodes) paths.push_back(std::move(node.second));
+  if (const char* fake = std::getenv("FAKEV4L2_DEVICE"); fake != nullptr && *fake != '\0') {
+    if (std::find(paths.begin(), paths.end(), fake) == paths.end()) paths.emplace_back(fake);
+  }
+  return paths;
+}
+
+CameraListing list_cameras() {
+  CameraListing listing;
+  for (const std::string& path : v4l2_node_paths()) {
+    // Non-blocking: a busy or odd node must not hang the listing.
+    const OwnedFd fd(::open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC));
+    if (!fd) {
+      listing.unusable.push_back(path + ": " + std::strerror(errno));
+      continue;
+    }
+    try {
+      V4l2Listing node{path, query_identity(fd.get(), path), {}};
+      if (!node.identity.capture || !node.identity.streaming) {
+        listing.unusable.push_back(path + ": not a video capture node with streaming I/O (" +
+                                   node.identity.card + ")");
+        continue;
+      }
+      node.formats = enumerate_formats(fd.get());
+      listing.v4l2.push_back(std::move(node));
+    } catch (const Error& e) {
+      listing.unusable.push_back(e.what());
+    }
+  }
+  try {
+    const auto manager = shared_camera_manager();
+    for (const auto& camera : manager->cameras()) listing.libcamera.push_back(camera->id());
+  } catch (const Error& e) {
+    listing.libcamera_error = e.what();
+  }
+  return listing;
+}
+
+}  // namespace shadescan

@@ -1,0 +1,79 @@
+#include "frame_convert.hpp"
+
+#include <linux/videodev2.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "jpeg_huffman.hpp"
+#include "pipeline/error.hpp"
+
+namespace shadescan {
+namespace {
+
+std::string fourcc_name(std::uint32_t fourcc) {
+  std::string name(4, ' ');
+  for (int i = 0; i < 4; ++i) name[i] = static_cast<char>((fourcc >> (8 * i)) & 0xFF);
+  return name;
+}
+
+cv::Mat decode_mjpeg(const RawFrame& frame) {
+  std::vector<unsigned char> jpeg = with_standard_huffman_tables(frame.bytes);
+  cv::Mat bgr;
+  try {
+    bgr = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {  // OPENCV_IO_MAX_IMAGE_PIXELS and friends throw
+    throw Error(ErrorKind::bad_input, std::string{"MJPEG frame not decodable: "} + e.what());
+  }
+  if (bgr.empty()) throw Error(ErrorKind::bad_input, "MJPEG frame not decodable");
+  return bgr;
+}
+
+}  // namespace
+
+cv::Mat to_bgr(const RawFrame& frame) {
+  // The Mat headers below only view the bytes; cvtColor writes a fresh image.
+  auto* data = const_cast<unsigned char*>(frame.bytes.data());
+  cv::Mat bgr;
+  switch (frame.fourcc) {
+    case V4L2_PIX_FMT_YUYV: {
+      const auto stride = static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line
+                                                                            : frame.width * 2);
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC2, data, stride), bgr,
+                   cv::COLOR_YUV2BGR_YUYV);
+      return bgr;
+    }
+    case V4L2_PIX_FMT_GREY: {
+      const auto stride =
+          static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line : frame.width);
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC1, data, stride), bgr,
+                   cv::COLOR_GRAY2BGR);
+      return bgr;
+    }
+    case V4L2_PIX_FMT_NV12: {
+      // Y rows then interleaved UV rows at the same stride, as copied out of libcamera's planes.
+      const auto stride =
+          static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line : frame.width);
+      cv::Mat nv12(frame.height * 3 / 2, frame.width, CV_8UC1, data, stride);
+      cv::cvtColor(nv12, bgr, cv::COLOR_YUV2BGR_NV12);
+      return bgr;
+    }
+    case V4L2_PIX_FMT_BGR24:  // B,G,R in memory: libcamera's RGB888
+    case V4L2_PIX_FMT_RGB24: {
+      const auto stride = static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line
+                                                                            : frame.width * 3);
+      cv::Mat view(frame.height, frame.width, CV_8UC3, data, stride);
+      if (frame.fourcc == V4L2_PIX_FMT_BGR24) return view.clone();
+      cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+      return bgr;
+    }
+    case V4L2_PIX_FMT_MJPEG:
+    case V4L2_PIX_FMT_JPEG:
+      return decode_mjpeg(frame);
+    default:
+      throw Error(ErrorKind::bad_input, "unsupported pixel format " + fourcc_name(frame.fourcc));
+  }
+}
+
+}  // namespace shadescan

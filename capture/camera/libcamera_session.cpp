@@ -1,0 +1,159 @@
+#include "libcamera_session.hpp"
+
+#include <linux/videodev2.h>
+
+#include <libcamera/formats.h>
+#include <algorithm>
+#include <cstring>
+
+#include "pipeline/error.hpp"
+
+namespace shadescan {
+namespace {
+
+struct Conversion {
+  libcamera::PixelFormat format;
+  std::uint32_t fourcc;
+};
+
+// Preferred first: formats that need no decoding. libcamera's RGB888 is B,G,R in memory
+// (V4L2's BGR24) and its BGR888 is R,G,B (V4L2's RGB24).
+const Conversion kConversions[] = {
+    {libcamera::formats::YUYV, V4L2_PIX_FMT_YUYV},
+    {libcamera::formats::NV12, V4L2_PIX_FMT_NV12},
+    {libcamera::formats::RGB888, V4L2_PIX_FMT_BGR24},
+    {libcamera::formats::BGR888, V4L2_PIX_FMT_RGB24},
+    {libcamera::formats::MJPEG, V4L2_PIX_FMT_MJPEG},
+};
+
+}  // namespace
+
+LibcameraSession::LibcameraSession(std::shared_ptr<libcamera::Camera> camera,
+                                   const LibcameraOptions& options, FrameSink on_frame)
+    : camera_(std::move(camera)), on_frame_(std::move(on_frame)) {
+  const auto fail = [&](const std::string& step, int rc) {
+    throw Error(ErrorKind::device,
+                "camera " + camera_->id() + ": " + step + ": " + std::strerror(rc < 0 ? -rc : rc));
+  };
+  if (const int rc = camera_->acquire(); rc != 0) fail("acquire", rc);
+  acquired_ = true;
+  camera_->disconnected.connect(this, [this] { disconnected_ = true; });
+  configure(options);
+
+  allocator_ = std::make_unique<libcamera::FrameBufferAllocator>(camera_);
+  if (const int rc = allocator_->allocate(stream_); rc < 0) fail("allocate buffers", rc);
+  for (const auto& buffer : allocator_->buffers(stream_)) {
+    std::unique_ptr<libcamera::Request> request = camera_->createRequest();
+    if (!request) fail("create request", ENOMEM);
+    if (const int rc = request->addBuffer(stream_, buffer.get()); rc != 0) fail("add buffer", rc);
+    requests_.push_back(std::move(request));
+  }
+  map_planes();
+
+  camera_->requestCompleted.connect(this, &LibcameraSession::on_request_completed);
+  if (const int rc = camera_->start(); rc != 0) fail("start", rc);
+  started_ = true;
+  for (auto& request : requests_) {
+    if (const int rc = camera_->queueRequest(request.get()); rc != 0) fail("queue request", rc);
+  }
+}
+
+LibcameraSession::~LibcameraSession() {
+  if (started_) camera_->stop();  // completes every pending request as cancelled
+  camera_->requestCompleted.disconnect(this);
+  camera_->disconnected.disconnect(this);
+  requests_.clear();
+  mappings_.clear();
+  if (allocator_ && stream_ != nullptr) allocator_->free(stream_);
+  allocator_.reset();
+  if (acquired_) camera_->release();
+}
+
+void LibcameraSession::configure(const LibcameraOptions& options) {
+  config_ = camera_->generateConfiguration({libcamera::StreamRole::Viewfinder});
+  if (!config_ || config_->empty()) {
+    throw Error(ErrorKind::device, "camera " + camera_->id() + " has no viewfinder stream");
+  }
+  libcamera::StreamConfiguration& stream = config_->at(0);
+  const std::vector<libcamera::PixelFormat> offered = stream.formats().pixelformats();
+  const Conversion* chosen = nullptr;
+  for (const Conversion& c : kConversions) {
+    if (std::find(offered.begin(), offered.end(), c.format) != offered.end()) {
+      chosen = &c;
+      break;
+    }
+  }
+  if (chosen == nullptr) {
+    throw Error(ErrorKind::device,
+                "camera " + camera_->id() + " offers no pixel format shadescan can convert");
+  }
+  stream.pixelFormat = chosen->format;
+  stream.size =
+      libcamera::Size(static_cast<unsigned>(options.width), static_cast<unsigned>(options.height));
+  // Adjusted (the camera picks the nearest size) is fine; only Invalid is not.
+  if (config_->validate() == libcamera::CameraConfiguration::Invalid) {
+    throw Error(ErrorKind::device, "camera " + camera_->id() + " refused the configuration");
+  }
+  if (stream.pixelFormat != chosen->format) {
+    throw Error(ErrorKind::device, "camera " + camera_->id() + " replaced pixel format " +
+                                       chosen->format.toString() + " by " +
+                                       stream.pixelFormat.toString());
+  }
+  if (const int rc = camera_->configure(config_.get()); rc != 0) {
+    throw Error(ErrorKind::device,
+                "camera " + camera_->id() + ": configure: " + std::strerror(-rc));
+  }
+  stream_ = stream.stream();
+  fourcc_ = chosen->fourcc;
+  width_ = static_cast<int>(stream.size.width);
+  height_ = static_cast<int>(stream.size.height);
+  stride_ = static_cast<int>(stream.stride);
+}
+
+void LibcameraSession::map_planes() {
+  // Planes of one buffer often share a dmabuf at different offsets: map each fd once, whole.
+  std::map<int, std::size_t> extent;
+  for (const auto& buffer : allocator_->buffers(stream_)) {
+    for (const libcamera::FrameBuffer::Plane& plane : buffer->planes()) {
+      const int fd = plane.fd.get();
+      extent[fd] = std::max<std::size_t>(extent[fd], std::size_t{plane.offset} + plane.length);
+    }
+  }
+  for (const auto& [fd, length] : extent) {
+    MappedBuffer mapped(fd, length, 0, PROT_READ);
+    if (!mapped.valid()) {
+      throw Error(ErrorKind::device, "camera " + camera_->id() + ": mmap: " + std::strerror(errno));
+    }
+    mappings_.emplace(fd, std::move(mapped));
+  }
+}
+
+void LibcameraSession::on_request_completed(libcamera::Request* request) {
+  if (request->status() == libcamera::Request::RequestCancelled) return;
+  const libcamera::FrameBuffer* buffer = request->buffers().begin()->second;
+  const libcamera::FrameMetadata& metadata = buffer->metadata();
+  if (metadata.status == libcamera::FrameMetadata::FrameSuccess) {
+    RawFrame frame;
+    frame.fourcc = fourcc_;
+    frame.width = width_;
+    frame.height = height_;
+    frame.bytes_per_line = fourcc_ == V4L2_PIX_FMT_MJPEG ? 0 : stride_;
+    frame.captured_at = std::chrono::system_clock::now();
+    // Planes are concatenated (NV12: Y rows then UV rows at the same stride).
+    const auto& planes = buffer->planes();
+    for (std::size_t i = 0; i < planes.size(); ++i) {
+      const MappedBuffer& mapped = mappings_.at(planes[i].fd.get());
+      const std::size_t used =
+          i < metadata.planes().size() ? metadata.planes()[i].bytesused : planes[i].length;
+      const auto bytes =
+          mapped.bytes(mapped.length())
+              .subspan(planes[i].offset, std::min<std::size_t>(used, planes[i].length));
+      frame.bytes.insert(frame.bytes.end(), bytes.begin(), bytes.end());
+    }
+    on_frame_(std::move(frame));
+  }
+  request->reuse(libcamera::Request::ReuseBuffers);
+  camera_->queueRequest(request);
+}
+
+}  // namespace shadescan

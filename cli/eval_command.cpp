@@ -1,0 +1,124 @@
+// shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--set K=V]... [--renders]
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "commands.hpp"
+#include "eval/chart.hpp"
+#include "eval/report.hpp"
+#include "eval/runner.hpp"
+#include "pipeline/error.hpp"
+#include "pipeline/model.hpp"
+#include "pipeline/modes.hpp"
+#include "render/png_file.hpp"
+#include "render/render.hpp"
+#include "size_option.hpp"
+#include "synth/scene.hpp"
+
+namespace shadescan::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalArgs {
+  std::string out = "eval-results";
+  std::vector<std::string> scenes;
+  std::vector<std::string> modes;
+  std::string size = "640x480";
+  double noise = 0;
+  std::vector<std::string> sets;
+  bool renders = false;
+  std::vector<std::string> views{"front", "side"};
+};
+
+void make_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(ErrorKind::io, "cannot create '" + dir.string() + "': " + ec.message());
+}
+
+void run(const EvalArgs& args) {
+  eval::EvalOptions options;
+  options.scenes = args.scenes;
+  options.modes = args.modes;
+  options.size = parse_size(args.size, "--size");
+  options.noise_sigma = args.noise;
+  for (const auto& kv : args.sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw Error(ErrorKind::usage, "--set takes KEY=VALUE, got '" + kv + "'");
+    }
+    set_param(options.params, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  std::vector<render::View> views;
+  for (const auto& v : args.views) views.push_back(render::parse_view(v));
+  eval::check_names(options);  // a typo costs no directory and no work
+  const fs::path out(args.out);
+  make_dir(out);
+  if (args.renders) {
+    make_dir(out / "renders");
+    options.on_result = [&](const synth::Scene& scene, const std::string& mode,
+                            const Reconstruction& r) {
+      const Model model = build_model(r);
+      for (std::size_t i = 0; i < views.size(); ++i) {
+        render::write_png(
+            out / "renders" / (scene.name + "-" + mode + "-" + args.views[i] + ".png"),
+            render::render_model(model, views[i]));
+      }
+    };
+  }
+
+  const auto rows = eval::run_eval(options);
+  const std::string table = eval::markdown_table(rows);
+  eval::write_text_file(out / "eval.md", table);
+  eval::write_text_file(out / "eval.csv", eval::csv_table(rows));
+  render::write_png(out / "eval-chart.png", eval::bar_chart(rows));
+  std::cout << "NRMSE (correlation) of vertex depths against the true depth, after a "
+               "least-squares affine fit:\n\n"
+            << table;
+  for (const auto& r : rows) {
+    if (!r.error.empty())
+      std::cerr << "shadescan: " << r.scene << " / " << r.mode << ": " << r.error << '\n';
+  }
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto args = std::make_shared<EvalArgs>();
+  auto* cmd = app.add_subcommand(
+      "eval", "run every mode on every ground-truth scene and score it against the true depth");
+  std::string scene_list;
+  for (const auto& s : synth::scene_names()) scene_list += (scene_list.empty() ? "" : ", ") + s;
+  std::string mode_list;
+  for (const auto& m : modes()) mode_list += (mode_list.empty() ? "" : ", ") + m.name;
+  cmd->add_option("--out", args->out, "directory for eval.md, eval.csv, eval-chart.png, renders/")
+      ->capture_default_str();
+  cmd->add_option("--scenes", args->scenes,
+                  "comma-separated scenes (default all: " + scene_list + ")")
+      ->delimiter(',');
+  cmd->add_option("--modes", args->modes, "comma-separated modes (default all: " + mode_list + ")")
+      ->delimiter(',');
+  cmd->add_option("--size", args->size, "WIDTHxHEIGHT of the scenes")->capture_default_str();
+  cmd->add_option("--noise", args->noise, "Gaussian noise on the pictures, sigma in grey levels")
+      ->capture_default_str();
+  cmd->add_option("--set", args->sets, "a pipeline parameter KEY=VALUE for every run (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_flag("--renders", args->renders, "save a picture of every model in DIR/renders/");
+  cmd->add_option("--views", args->views, "views of --renders: front, side, iso (comma-separated)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->footer(
+      "NRMSE: RMSE of the vertex depths after the least-squares affine fit to the true depth, "
+      "over\n"
+      "the true depth's range at those vertices. Scenes are reconstructed from their picture\n"
+      "alone. Exit 2: usage (unknown scene, mode, key or view); 5: an output could not be "
+      "written.");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace shadescan::cli

@@ -1,0 +1,41 @@
+# shadescand: the daemon. Everything but main() is in the library, so tests link the same code.
+add_library(shadescan_daemon
+  args.cpp
+  atomic_file.cpp
+  capture_thread.cpp
+  frame_id.cpp
+  frame_queue.cpp
+  log.cpp
+  loop.cpp
+  make_source.cpp
+  notify.cpp
+  process_frame.cpp
+  record.cpp
+  signals.cpp
+  spool.cpp
+  status.cpp
+)
+target_include_directories(shadescan_daemon PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shadescan_daemon
+  PUBLIC shadescan_config shadescan_capture shadescan_pipeline nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11 PkgConfig::SYSTEMD shadescan_warnings)
+# OFF builds the daemon without live cameras (kind = "v4l2"/"libcamera" is then a config error).
+option(SHADESCAN_DAEMON_CAMERA "link capture/camera into shadescand when it exists" ON)
+if(TARGET shadescan_camera AND SHADESCAN_DAEMON_CAMERA)
+  target_link_libraries(shadescan_daemon PRIVATE shadescan_camera)
+  target_compile_definitions(shadescan_daemon PRIVATE SHADESCAN_HAVE_CAMERA)
+endif()
+
+add_executable(shadescand main.cpp)
+target_link_libraries(shadescand PRIVATE shadescan_daemon shadescan_warnings)
+# The unit's ExecStart is /usr/sbin/shadescand: install with -DCMAKE_INSTALL_PREFIX=/usr, for
+# which GNUInstallDirs puts the configuration in /etc/shadescan (else <prefix>/etc/shadescan).
+include(GNUInstallDirs)
+install(TARGETS shadescand RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/config/shadescan.toml
+  DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/shadescan)
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescand.service DESTINATION lib/systemd/system)
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescan.sysusers.conf DESTINATION lib/sysusers.d
+  RENAME shadescan.conf)
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescan.tmpfiles.conf DESTINATION lib/tmpfiles.d
+  RENAME shadescan.conf)

@@ -1,0 +1,17 @@
+#pragma once
+// The command line of shadescand.
+
+#include <filesystem>
+#include <variant>
+
+namespace shadescan {
+
+struct DaemonArgs {
+  std::filesystem::path config;
+  bool check_config = false;  // validate the file and exit
+};
+
+// The arguments, or the exit code to end with now: 0 after --help/--version, 2 for bad usage.
+std::variant<DaemonArgs, int> parse_args(int argc, char** argv);
+
+}  // namespace shadescan

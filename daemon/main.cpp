@@ -1,0 +1,50 @@
+// shadescand: arguments, configuration, spool, source, loop, exit code — in that order.
+#include <iostream>
+#include <variant>
+
+#include "args.hpp"
+#include "config/config.hpp"
+#include "log.hpp"
+#include "loop.hpp"
+#include "make_source.hpp"
+#include "pipeline/error.hpp"
+#include "pipeline/frame_memory.hpp"
+#include "signals.hpp"
+
+namespace {
+
+// Documented in README-daemon.md: systemd's Restart=on-failure restarts on 1, not on 2.
+int exit_code(const shadescan::Error& e) {
+  return e.kind() == shadescan::ErrorKind::config || e.kind() == shadescan::ErrorKind::usage ? 2
+                                                                                             : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace shadescan;
+  keep_frame_memory();  // every frame reuses the last one's buffers instead of faulting them in
+  const std::variant<DaemonArgs, int> parsed = parse_args(argc, argv);
+  if (const int* code = std::get_if<int>(&parsed)) return *code;
+  const DaemonArgs& args = std::get<DaemonArgs>(parsed);
+  try {
+    // Before any thread exists, so that every thread inherits the blocked signals.
+    SignalFd signals;
+    Daemon daemon;
+    daemon.config_path = args.config;
+    daemon.config = load_config(args.config);
+    if (args.check_config) {
+      std::cout << args.config.string() << ": configuration OK\n";
+      return 0;
+    }
+    daemon.spool = std::make_unique<Spool>(daemon.config.output.spool);
+    daemon.source = make_source(daemon.config, *daemon.spool);
+    return run_loop(std::move(daemon), signals);
+  } catch (const Error& e) {
+    log(LogLevel::error, std::string("shadescand: ") + e.what());
+    return exit_code(e);
+  } catch (const std::exception& e) {
+    log(LogLevel::error, std::string("shadescand: internal error: ") + e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,139 @@
+#include "spool.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <system_error>
+
+#include "atomic_file.hpp"
+#include "capture/directories.hpp"
+#include "capture/owned_fd.hpp"
+#include "pipeline/error.hpp"
+#include "pipeline/model_io.hpp"
+
+namespace shadescan {
+namespace {
+
+namespace fs = std::filesystem;
+
+// "<id>.<format>" and "<id>.json": IDs hold no dot, so the stem before the first dot is the ID.
+std::string id_of(const std::string& file_name) { return file_name.substr(0, file_name.find('.')); }
+
+void fsync_or_throw(const fs::path& path, bool directory) {
+  const int err = directory ? fsync_directory(path) : fsync_file(path);
+  if (err != 0)
+    throw Error(ErrorKind::io, "cannot fsync " + path.string() + ": " + std::strerror(err));
+}
+
+void rename_or_throw(const fs::path& from, const fs::path& to) {
+  if (std::rename(from.c_str(), to.c_str()) != 0)
+    throw Error(ErrorKind::io, "cannot rename " + from.string() + " to " + to.string() + ": " +
+                                   std::strerror(errno));
+}
+
+}  // namespace
+
+Spool::Spool(fs::path root) : root_(std::move(root)) {
+  for (const fs::path& dir : {root_, out(), tmp(), failed(), processing(), done()})
+    ensure_directory(dir);
+  std::error_code ec;
+  for (fs::directory_iterator it(tmp(), ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code ignored;
+    fs::remove_all(it->path(), ignored);
+  }
+  std::vector<std::string> names;
+  for (fs::directory_iterator it(out(), ec), end; !ec && it != end; it.increment(ec))
+    names.push_back(it->path().filename().string());
+  if (ec) throw Error(ErrorKind::io, "cannot list " + out().string() + ": " + ec.message());
+  for (const std::string& name : names) {
+    if (name.ends_with(".json") && id_of(name) + ".json" == name) ids_.insert(id_of(name));
+  }
+  for (const std::string& name : names) {
+    if (!ids_.contains(id_of(name))) {
+      std::error_code ignored;
+      fs::remove(out() / name, ignored);
+    }
+  }
+}
+
+void Spool::remove_id_files(const std::string& id, bool record_too) {
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (fs::directory_iterator it(out(), ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (id_of(name) == id && (record_too || name != id + ".json")) files.push_back(it->path());
+  }
+  for (const fs::path& f : files) fs::remove(f, ec);
+}
+
+void Spool::publish(const std::string& id, const Model* model,
+                    const std::vector<std::string>& formats, const cv::Mat& texture,
+                    nlohmann::json record) {
+  const fs::path stage = tmp() / id;
+  std::error_code ec;
+  fs::remove_all(stage, ec);
+  std::vector<fs::path> staged;
+  bool touched_out = false;
+  try {
+    if (!fs::create_directory(stage, ec) && ec)
+      throw Error(ErrorKind::io, "cannot create " + stage.string() + ": " + ec.message());
+    if (model) {
+      for (const std::string& format : formats) {
+        for (fs::path& f : write_model(*model, stage, id, format, texture))
+          staged.push_back(std::move(f));
+      }
+    }
+    nlohmann::json files = nlohmann::json::array();
+    for (const fs::path& f : staged) files.push_back(f.filename().string());
+    record["files"] = files;
+    const fs::path staged_record = stage / (id + ".json");
+    write_file(staged_record, record.dump(2) + "\n", true);
+    for (const fs::path& f : staged) fsync_or_throw(f, false);
+
+    // A record left from an earlier publish of this ID must not outlive the files it names.
+    if (ids_.contains(id)) {
+      fs::remove(out() / (id + ".json"), ec);
+      ids_.erase(id);
+    }
+    touched_out = true;
+    for (const fs::path& f : staged) rename_or_throw(f, out() / f.filename());
+    fsync_or_throw(out(), true);
+    rename_or_throw(staged_record, out() / (id + ".json"));
+    fsync_or_throw(out(), true);
+  } catch (const Error&) {
+    if (touched_out) remove_id_files(id, true);
+    fs::remove_all(stage, ec);
+    throw;
+  } catch (const std::exception& e) {
+    if (touched_out) remove_id_files(id, true);
+    fs::remove_all(stage, ec);
+    throw Error(ErrorKind::io, "publish " + id + ": " + e.what());
+  }
+  fs::remove_all(stage, ec);
+  ids_.insert(id);
+}
+
+void Spool::write_failure(const std::string& name, const nlohmann::json& record) {
+  // A name near NAME_MAX (255) has no room for ".json": shorten the record's name, not refuse it,
+  // or one input would block the spool for good. The record keeps the full name in "input".
+  const std::string stem = name.size() > 240 ? name.substr(0, 240) : name;
+  replace_file(tmp() / (stem + ".json"), failed() / (stem + ".json"), record.dump(2) + "\n", true);
+}
+
+void Spool::retain(int keep) {
+  if (keep <= 0) return;
+  while (ids_.size() > static_cast<std::size_t>(keep)) {
+    const std::string oldest = *ids_.begin();
+    ids_.erase(ids_.begin());
+    // The record goes first: a consumer that sees it may still rely on the files.
+    std::error_code ec;
+    fs::remove(out() / (oldest + ".json"), ec);
+    remove_id_files(oldest, false);
+  }
+}
+
+void Spool::write_status(const nlohmann::json& status) {
+  replace_file(tmp() / "status.json", root_ / "status.json", status.dump(2) + "\n", false);
+}
+
+}  // namespace shadescan

@@ -1,0 +1,34 @@
+#pragma once
+// The benchmark's results as text: a Markdown table for people, CSV for scripts.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "eval/runner.hpp"
+
+namespace shadescan::eval {
+
+// The scenes with an analytic surface named in issue 5's target (sphere on plate, lettered dome,
+// vase); the table gives their mean NRMSE separately.
+const std::vector<std::string>& analytic_scenes();
+
+// Scenes down, modes across, "NRMSE (r)" in each cell; then the mean NRMSE over the analytic
+// scenes, over all scenes, and the mean pipeline time per frame.
+std::string markdown_table(const std::vector<EvalRow>& rows);
+
+// scene,mode,nrmse,correlation,vertices,ms,error with a header line.
+std::string csv_table(const std::vector<EvalRow>& rows);
+
+// Writes through a temporary file renamed into place. Throws Error(io).
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
+// The modes and scenes of rows, in first-seen order.
+std::vector<std::string> modes_of(const std::vector<EvalRow>& rows);
+std::vector<std::string> scenes_of(const std::vector<EvalRow>& rows);
+
+// The mean NRMSE of a mode over the given scenes; NaN if any is missing or failed.
+double mean_nrmse(const std::vector<EvalRow>& rows, const std::string& mode,
+                  const std::vector<std::string>& scenes);
+
+}  // namespace shadescan::eval

@@ -1,0 +1,84 @@
+#include "eval/runner.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/error.hpp"
+#include "pipeline/modes.hpp"
+#include "synth/surface.hpp"
+
+namespace shadescan::eval {
+namespace {
+
+int objects_in(const cv::Mat& mask) {
+  cv::Mat labels;
+  return cv::connectedComponents(mask, labels, 8) - 1;  // label 0 is the backdrop
+}
+
+}  // namespace
+
+std::vector<double> true_depth_at(const synth::Scene& scene, const Reconstruction& r) {
+  std::vector<double> out;
+  out.reserve(r.pixels.size());
+  for (const auto& q : r.pixels) out.push_back(scene.depth.at<float>(q));
+  return out;
+}
+
+void check_names(const EvalOptions& options) {
+  for (const auto& m : options.modes) find_mode(m);
+  const auto& known = synth::scene_names();
+  for (const auto& s : options.scenes) {
+    if (std::find(known.begin(), known.end(), s) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw Error(ErrorKind::usage, "unknown scene '" + s + "' (known: " + list + ")");
+    }
+  }
+  synth::SceneOptions probe;
+  probe.size = options.size;
+  probe.noise_sigma = options.noise_sigma;
+  synth::check_options(probe);
+}
+
+std::vector<EvalRow> run_eval(const EvalOptions& options) {
+  check_names(options);
+  const std::vector<std::string> scenes =
+      options.scenes.empty() ? synth::scene_names() : options.scenes;
+  std::vector<std::string> mode_names = options.modes;
+  if (mode_names.empty()) {
+    for (const auto& m : modes()) mode_names.push_back(m.name);
+  }
+
+  std::vector<EvalRow> rows;
+  synth::SceneOptions scene_options;
+  scene_options.size = options.size;
+  scene_options.noise_sigma = options.noise_sigma;
+  for (const auto& name : scenes) {
+    const synth::Scene scene = synth::make_scene(name, scene_options);
+    for (const auto& mode : mode_names) {
+      EvalRow row;
+      row.scene = name;
+      row.mode = mode;
+      Params params = options.params;
+      params.mode = mode;
+      params.max_objects = std::max(1, objects_in(scene.mask));
+      try {
+        const Reconstruction r = reconstruct(scene.image, params);
+        row.agreement = agreement(r.depth, true_depth_at(scene, r));
+        row.vertices = r.depth.size();
+        for (const auto& t : r.timings) row.ms += t.ms;
+        if (options.on_result) options.on_result(scene, mode, r);
+      } catch (const Error& e) {
+        if (e.kind() == ErrorKind::io) throw;  // the caller's disk, not the mode, failed
+        constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+        row.agreement = {kNaN, kNaN, 0};
+        row.error = e.what();
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+}  // namespace shadescan::eval

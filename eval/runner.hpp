@@ -1,0 +1,49 @@
+#pragma once
+// The benchmark: every mode on every ground-truth scene, scored against the true depth.
+
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/metrics.hpp"
+#include "pipeline/params.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "synth/scene.hpp"
+
+namespace shadescan::eval {
+
+struct EvalRow {
+  std::string scene;
+  std::string mode;
+  Agreement agreement;  // NaNs when the mode failed
+  double ms = 0;        // the pipeline's stage timings summed
+  std::size_t vertices = 0;
+  std::string error;  // why the mode failed on this scene; empty when it did not
+};
+
+struct EvalOptions {
+  std::vector<std::string> scenes;  // empty = synth::scene_names()
+  std::vector<std::string> modes;   // empty = every mode
+  cv::Size size{640, 480};
+  double noise_sigma = 0;  // Gaussian noise on the pictures, grey levels (the truth stays exact)
+  Params params;           // every run starts from these; mode and max_objects are set per run
+  // Called after each successful run, e.g. to save a picture of the model.
+  std::function<void(const synth::Scene&, const std::string& mode, const Reconstruction&)>
+      on_result;
+};
+
+// Throws Error(usage) naming the first unknown scene or mode; run_eval calls it first.
+void check_names(const EvalOptions& options);
+
+// Each scene is reconstructed from its picture alone (the contour finds the object, as in a real
+// frame), with max_objects = the number of objects in its true mask; the depth of each vertex is
+// compared with the true depth at the pixel it was sampled at. Throws Error(usage) for an unknown
+// scene or mode before any work; a mode failing on a scene (no object found, ...) is a row with
+// its error, not an exception.
+std::vector<EvalRow> run_eval(const EvalOptions& options);
+
+// The true depth at each vertex's pixel.
+std::vector<double> true_depth_at(const synth::Scene& scene, const Reconstruction& r);
+
+}  // namespace shadescan::eval

@@ -1,0 +1,31 @@
+# Tests of the live camera sources. The V4L2 and daemon tests run with libfakev4l2.so preloaded
+# (their main() re-executes them with LD_PRELOAD, see tests/fakev4l2/preload_main.cpp), so the
+# real open/ioctl/mmap/poll code path runs against the fake device.
+file(GLOB camera_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${camera_tests})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "v4l2")
+    add_executable(camera_${name} ${src} ${PROJECT_SOURCE_DIR}/tests/fakev4l2/preload_main.cpp)
+    target_link_libraries(camera_${name} PRIVATE GTest::gtest)
+    target_compile_definitions(camera_${name} PRIVATE
+      FAKEV4L2_LIBRARY="${PROJECT_BINARY_DIR}/tests/fakev4l2/libfakev4l2.so"
+      SHADESCAN_BUILD_DIR="${PROJECT_BINARY_DIR}")
+    add_dependencies(camera_${name} fakev4l2)
+  else()
+    add_executable(camera_${name} ${src})
+    target_link_libraries(camera_${name} PRIVATE GTest::gtest_main)
+  endif()
+  target_link_libraries(camera_${name} PRIVATE shadescan_camera shadescan_warnings)
+  if(name STREQUAL "test_daemon_v4l2")
+    target_link_libraries(camera_${name} PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+  gtest_discover_tests(camera_${name} PROPERTIES ENVIRONMENT "${SHADESCAN_TEST_ENV}"
+    DISCOVERY_TIMEOUT 60)
+endforeach()
+# The daemon and CLI tests run shadescand and shadescan: build them first when they exist.
+if(TARGET shadescand AND TARGET camera_test_daemon_v4l2)
+  add_dependencies(camera_test_daemon_v4l2 shadescand)
+endif()
+if(TARGET shadescan AND TARGET camera_test_devices_v4l2)
+  add_dependencies(camera_test_devices_v4l2 shadescan)
+endif()

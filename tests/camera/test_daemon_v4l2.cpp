@@ -1,0 +1,237 @@
+// The real shadescand under the fake camera (issue 4, "Tests that run the real daemon"). The
+// fake is preloaded into this test process, and the daemon inherits LD_PRELOAD and the script.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "fake_camera.hpp"
+
+namespace shadescan {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using test::eventually;
+using test::FakeScript;
+
+fs::path daemon_binary() {
+  const char* dir = std::getenv("SHADESCAN_BINARY_DIR");
+  return dir == nullptr ? fs::path{} : fs::path(dir) / "daemon" / "shadescand";
+}
+
+class Daemon {
+ public:
+  Daemon(const fs::path& work, const std::string& source_table) : spool_(work / "spool") {
+    fs::remove_all(work);
+    fs::create_directories(work);
+    const fs::path config = work / "shadescan.toml";
+    std::ofstream(config) << "[source]\n"
+                          << source_table << "\n[output]\nspool = \"" << spool_.string()
+                          << "\"\nformats = [\"ply\"]\nkeep = 0\n";
+    const std::string binary = daemon_binary().string();
+    pid_ = fork();
+    if (pid_ == 0) {
+      const std::string log = (work / "daemon.log").string();
+      if (std::freopen(log.c_str(), "w", stderr) == nullptr) _exit(126);
+      execl(binary.c_str(), binary.c_str(), "--config", config.c_str(), nullptr);
+      _exit(127);
+    }
+  }
+  ~Daemon() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  nlohmann::json status() const {
+    std::ifstream in(spool_ / "status.json");
+    return nlohmann::json::parse(in, nullptr, false);  // discarded (not an exception) if absent
+  }
+  std::uint64_t counter(const char* name) const {
+    const auto s = status();
+    return s.is_object() && s.contains(name) && s[name].is_number() ? s[name].get<std::uint64_t>()
+                                                                    : 0;
+  }
+  std::string text(const char* name) const {
+    const auto s = status();
+    return s.is_object() && s.contains(name) && s[name].is_string() ? s[name].get<std::string>()
+                                                                    : "";
+  }
+  int records() const {
+    int count = 0;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(spool_ / "out", ec)) {
+      count += entry.path().extension() == ".json";
+    }
+    return count;
+  }
+  int open_fds() const {
+    int count = 0;
+    std::error_code ec;
+    for (fs::directory_iterator it("/proc/" + std::to_string(pid_) + "/fd", ec), end;
+         !ec && it != end; it.increment(ec)) {
+      ++count;
+    }
+    return count;
+  }
+  long rss_kib() const {
+    std::ifstream statm("/proc/" + std::to_string(pid_) + "/statm");
+    long pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return resident * (sysconf(_SC_PAGESIZE) / 1024);
+  }
+  // SIGTERM, then the exit status and how long the exit took (bounded wait, no hang).
+  std::pair<int, std::chrono::milliseconds> terminate() {
+    const auto start = std::chrono::steady_clock::now();
+    kill(pid_, SIGTERM);
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() - start > 15s) return {-1, 15s};
+      std::this_thread::sleep_for(10ms);
+    }
+    exited_ = true;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status),
+            std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
+                                                                  start)};
+  }
+  bool running() const { return kill(pid_, 0) == 0 && !exited_; }
+
+ private:
+  fs::path spool_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+};
+
+class DaemonV4l2 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(daemon_binary())) GTEST_SKIP() << "shadescand not built: " << daemon_binary();
+    if (!test::fake_preloaded()) GTEST_SKIP() << "libfakev4l2.so is not preloaded";
+    device = test::device_for_test();
+    work = fs::temp_directory_path() /
+           ("shadescan-daemon-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  void TearDown() override { fs::remove_all(work); }
+
+  std::string v4l2_source(const std::string& extra) const {
+    return "kind = \"v4l2\"\ndevice = \"" + device + "\"\nwidth = 320\nheight = 240\n" + extra;
+  }
+
+  std::string device;
+  fs::path work;
+};
+
+TEST_F(DaemonV4l2, YuyvModelsArePublishedAtTheCameraRate) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}});
+  Daemon daemon(work, v4l2_source("format = \"yuyv\"\nfps = 10\n"));
+  ASSERT_TRUE(eventually([&] { return daemon.records() >= 10; }, 20s))
+      << "records: " << daemon.records() << " status: " << daemon.status().dump();
+  EXPECT_EQ(daemon.text("source_state"), "streaming");
+  const auto [code, took] = daemon.terminate();
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(daemon.counter("reconnects"), 0u);
+  for (const auto& entry : fs::directory_iterator(work / "spool" / "out")) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    const auto record = nlohmann::json::parse(in, nullptr, false);
+    EXPECT_EQ(record.value("input", ""), device) << record.dump();
+    break;
+  }
+}
+
+TEST_F(DaemonV4l2, MjpegIsNegotiatedAndDecoded) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}});
+  Daemon daemon(work, v4l2_source("format = \"mjpeg\"\nfps = 10\n"));
+  ASSERT_TRUE(eventually([&] { return daemon.records() >= 3; }, 20s)) << daemon.status().dump();
+  EXPECT_EQ(daemon.counter("frames_failed"), 0u);
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonV4l2, UnplugAndReplugAreRecovered) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device},
+                     {"FAKEV4L2_UNPLUG_AFTER", "10"},
+                     {"FAKEV4L2_REPLUG_AFTER_MS", "500"}});
+  Daemon daemon(work, v4l2_source("fps = 30\n"));
+  ASSERT_TRUE(eventually([&] { return daemon.counter("reconnects") >= 1; }, 15s))
+      << daemon.status().dump();
+  const int before = daemon.records();
+  ASSERT_TRUE(eventually([&] { return daemon.records() > before; }, 10s))
+      << "no model after the reconnect: " << daemon.status().dump();
+  EXPECT_TRUE(daemon.running());
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonV4l2, HundredUnplugCyclesLeaveFdsAndMemoryFlat) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device},
+                     {"FAKEV4L2_UNPLUG_AFTER", "1"},
+                     {"FAKEV4L2_REPLUG_AFTER_MS", "1"}});
+  Daemon daemon(work, v4l2_source("fps = 60\n"));
+  // Minimums over a window: a publish briefly holds extra files, a leak raises the floor.
+  int fds_early = 1 << 20, fds_late = 1 << 20;
+  long rss_early = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto reconnects = daemon.counter("reconnects");
+        if (reconnects >= 5 && reconnects <= 15) {
+          fds_early = std::min(fds_early, daemon.open_fds());
+          if (rss_early == 0) rss_early = daemon.rss_kib();
+        }
+        if (reconnects >= 60) fds_late = std::min(fds_late, daemon.open_fds());
+        return reconnects >= 100;
+      },
+      60s))
+      << daemon.status().dump();
+  const long rss_late = daemon.rss_kib();
+  std::printf("daemon fds: min early %d, min late %d; RSS early %ld KiB, late %ld KiB\n", fds_early,
+              fds_late, rss_early, rss_late);
+  EXPECT_LT(fds_early, 1 << 20);
+  EXPECT_LE(fds_late, fds_early);
+  EXPECT_LT(rss_late - rss_early, 8192);
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonV4l2, BrokenFramesAreDroppedAndCountedNeverFatal) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device},
+                     {"FAKEV4L2_CORRUPT_MJPEG", "1"},
+                     {"FAKEV4L2_SHORT_FRAMES", "1"}});
+  Daemon daemon(work, v4l2_source("format = \"mjpeg\"\nfps = 30\n"));
+  ASSERT_TRUE(eventually(
+      [&] { return daemon.records() >= 3 && daemon.counter("frames_dropped") >= 3; }, 20s))
+      << daemon.status().dump();
+  EXPECT_EQ(daemon.counter("reconnects"), 0u);
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonV4l2, SigtermDuringAStallExitsWithinFiveSeconds) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_STALL_AFTER", "3"}});
+  // A long device timeout keeps the source inside the stall instead of reconnecting.
+  Daemon daemon(work, v4l2_source("fps = 30\ntimeout_ms = 60000\n"));
+  ASSERT_TRUE(eventually([&] { return daemon.counter("frames_captured") >= 3; }, 20s))
+      << daemon.status().dump();
+  std::this_thread::sleep_for(500ms);  // well inside the stall now
+  const auto [code, took] = daemon.terminate();
+  std::printf("exit after SIGTERM during a stall: %lld ms\n", static_cast<long long>(took.count()));
+  EXPECT_EQ(code, 0);
+  EXPECT_LT(took, 5s);
+}
+
+TEST_F(DaemonV4l2, LibcameraWithoutCameraWaitsAndStopsCleanly) {
+  Daemon daemon(work, "kind = \"libcamera\"\n");
+  ASSERT_TRUE(eventually([&] { return daemon.text("source_state") == "waiting"; }, 20s))
+      << daemon.status().dump();
+  EXPECT_NE(daemon.text("last_error").find("waiting for camera any"), std::string::npos)
+      << daemon.text("last_error");
+  const auto [code, took] = daemon.terminate();
+  EXPECT_EQ(code, 0);
+  EXPECT_LT(took, 5s);
+}
+
+}  // namespace
+}  // namespace shadescan

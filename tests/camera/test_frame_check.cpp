@@ -1,0 +1,87 @@
+// Frame validation and conversion with known bytes.
+#include <gtest/gtest.h>
+#include <linux/videodev2.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "capture/camera/frame_check.hpp"
+#include "capture/camera/frame_convert.hpp"
+#include "pipeline/error.hpp"
+
+namespace shadescan {
+namespace {
+
+TEST(FrameCheck, YuyvNeedsEveryLine) {
+  std::vector<unsigned char> bytes(640 * 480 * 2, 128);
+  EXPECT_FALSE(frame_defect(V4L2_PIX_FMT_YUYV, 640, 480, 1280, bytes));
+  bytes.resize(640 * 480);
+  const auto defect = frame_defect(V4L2_PIX_FMT_YUYV, 640, 480, 1280, bytes);
+  ASSERT_TRUE(defect);
+  EXPECT_EQ(*defect, "short frame: 307200 of 614400 bytes");
+}
+
+TEST(FrameCheck, GreyNeedsWidthTimesHeight) {
+  const std::vector<unsigned char> bytes(320 * 240 - 1, 7);
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_GREY, 320, 240, 320, bytes));
+  const std::vector<unsigned char> full(320 * 240, 7);
+  EXPECT_FALSE(frame_defect(V4L2_PIX_FMT_GREY, 320, 240, 320, full));
+}
+
+TEST(FrameCheck, MjpegNeedsSoiAndEoiAllowingZeroPadding) {
+  std::vector<unsigned char> jpeg = {0xFF, 0xD8, 0x12, 0x34, 0xFF, 0xD9};
+  EXPECT_FALSE(frame_defect(V4L2_PIX_FMT_MJPEG, 8, 8, 0, jpeg));
+  jpeg.insert(jpeg.end(), 16, 0x00);  // padded by the camera
+  EXPECT_FALSE(frame_defect(V4L2_PIX_FMT_MJPEG, 8, 8, 0, jpeg));
+  jpeg[0] = 0x00;
+  EXPECT_EQ(*frame_defect(V4L2_PIX_FMT_MJPEG, 8, 8, 0, jpeg), "MJPEG frame without SOI marker");
+  const std::vector<unsigned char> cut = {0xFF, 0xD8, 0x12, 0x34, 0x56};
+  EXPECT_EQ(*frame_defect(V4L2_PIX_FMT_MJPEG, 8, 8, 0, cut),
+            "MJPEG frame without EOI marker (truncated)");
+}
+
+TEST(FrameConvert, YuyvGreyAndBgr24BecomeBgr) {
+  RawFrame yuyv;
+  yuyv.fourcc = V4L2_PIX_FMT_YUYV;
+  yuyv.width = 4;
+  yuyv.height = 2;
+  yuyv.bytes_per_line = 8;
+  yuyv.bytes.assign(16, 128);  // Y = 128, U = V = 128: mid grey
+  const cv::Mat grey_from_yuyv = to_bgr(yuyv);
+  ASSERT_EQ(grey_from_yuyv.type(), CV_8UC3);
+  // BT.601 limited range: Y 128 -> (128 - 16) * 255 / 219 = 130.
+  EXPECT_NEAR(grey_from_yuyv.at<cv::Vec3b>(1, 3)[1], 130, 1);
+
+  RawFrame grey;
+  grey.fourcc = V4L2_PIX_FMT_GREY;
+  grey.width = 3;
+  grey.height = 1;
+  grey.bytes = {0, 100, 255};
+  const cv::Mat bgr = to_bgr(grey);
+  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 1), cv::Vec3b(100, 100, 100));
+
+  RawFrame rgb888;  // libcamera RGB888 = B,G,R in memory = V4L2 BGR24
+  rgb888.fourcc = V4L2_PIX_FMT_BGR24;
+  rgb888.width = 1;
+  rgb888.height = 1;
+  rgb888.bytes = {10, 20, 30};
+  EXPECT_EQ(to_bgr(rgb888).at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 30));
+  rgb888.fourcc = V4L2_PIX_FMT_RGB24;  // libcamera BGR888 = R,G,B in memory
+  EXPECT_EQ(to_bgr(rgb888).at<cv::Vec3b>(0, 0), cv::Vec3b(30, 20, 10));
+}
+
+TEST(FrameConvert, UndecodableMjpegIsBadInputNotACrash) {
+  RawFrame mjpeg;
+  mjpeg.fourcc = V4L2_PIX_FMT_MJPEG;
+  mjpeg.width = 8;
+  mjpeg.height = 8;
+  mjpeg.bytes = {0xFF, 0xD8, 0xFF, 0xDA, 0x00, 0x02, 0x11, 0xFF, 0xD9};
+  try {
+    to_bgr(mjpeg);
+    FAIL() << "decoded garbage";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::bad_input);
+  }
+}
+
+}  // namespace
+}  // namespace shadescan

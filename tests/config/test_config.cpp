@@ -1,0 +1,202 @@
+// The configuration file: the documented default parses to the defaults, every key lands in its
+// struct, and every bad key or value is refused with the key's name (and line).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "config/config.hpp"
+#include "pipeline/error.hpp"
+
+namespace shadescan {
+namespace {
+
+std::string default_file() {
+  std::ifstream in(std::string(SHADESCAN_TEST_SOURCE_DIR) + "/config/shadescan.toml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Config, DocumentedDefaultFileGivesTheDefaults) {
+  const std::string text = default_file();
+  ASSERT_FALSE(text.empty());
+  const Config c = parse_config(text, "shadescan.toml");
+  const Config d = parse_config("", "empty.toml");
+  EXPECT_EQ(c.source.kind, SourceKind::watch);
+  EXPECT_TRUE(same_source(c.source, d.source));
+  EXPECT_EQ(c.output.spool, "/var/spool/shadescan");
+  EXPECT_EQ(c.output.formats, std::vector<std::string>{"om"});
+  EXPECT_EQ(c.output.keep, 1000);
+  EXPECT_EQ(describe(c.pipeline), describe(Params{}));
+  EXPECT_EQ(inbox_path(c), "/var/spool/shadescan/inbox");
+}
+
+// The [pipeline] keys are documented commented out, so that the file never overrides a default
+// the pipeline changes; uncommented, they must still be every key with exactly its default.
+TEST(Config, DocumentedDefaultFileListsEveryPipelineKeyWithItsDefault) {
+  std::istringstream in(default_file());
+  std::string text, line;
+  bool in_pipeline = false;
+  while (std::getline(in, line)) {
+    if (line.starts_with("[")) in_pipeline = line == "[pipeline]";
+    if (in_pipeline && line.starts_with("# ") && line.size() > 2 && std::islower(line[2]) &&
+        line.find(" = ") != std::string::npos)
+      line = line.substr(2);
+    text += line + "\n";
+  }
+  for (const ParamInfo& p : param_keys())
+    EXPECT_NE(text.find("\n" + p.key + " = "), std::string::npos) << p.key << " is not documented";
+  const Config c = parse_config(text, "uncommented.toml");
+  EXPECT_EQ(describe(c.pipeline), describe(Params{}));
+}
+
+TEST(Config, KeysLandInTheirStructs) {
+  const Config c = parse_config(R"(
+[source]
+kind = "replay"
+path = "frames"
+fps = 12.5
+loop = 0
+live = true
+max_fps = 4
+[pipeline]
+canny_low = 10
+grid_step = 7
+intensity = "gray"
+median_radius = 7.5
+[output]
+spool = "spool"
+formats = ["ply", "stl"]
+keep = 0
+)",
+                                "t.toml");
+  EXPECT_EQ(c.source.kind, SourceKind::replay);
+  EXPECT_EQ(c.source.path, "frames");
+  EXPECT_DOUBLE_EQ(c.source.fps, 12.5);
+  EXPECT_EQ(c.source.loop, 0);
+  EXPECT_TRUE(c.source.live);
+  EXPECT_DOUBLE_EQ(c.source.max_fps, 4);
+  EXPECT_DOUBLE_EQ(c.pipeline.canny_low, 10);
+  EXPECT_EQ(c.pipeline.grid_step, 7);
+  EXPECT_EQ(c.pipeline.intensity, "gray");
+  EXPECT_DOUBLE_EQ(c.pipeline.median_radius, 7.5);
+  EXPECT_EQ(c.output.spool, "spool");
+  EXPECT_EQ(c.output.formats, (std::vector<std::string>{"ply", "stl"}));
+  EXPECT_EQ(c.output.keep, 0);
+  EXPECT_EQ(inbox_path(c), "spool/inbox");
+}
+
+TEST(Config, CameraKeysLandInTheCameraOptions) {
+  const Config v = parse_config(R"(
+[source]
+kind = "v4l2"
+device = "/dev/video2"
+format = "mjpeg"
+width = 1280
+height = 720
+fps = 15
+buffers = 6
+timeout_ms = 2500
+)",
+                                "v.toml");
+  EXPECT_EQ(v.source.kind, SourceKind::v4l2);
+  EXPECT_EQ(v.source.v4l2.device, "/dev/video2");
+  EXPECT_EQ(v.source.v4l2.format, "mjpeg");
+  EXPECT_EQ(v.source.v4l2.width, 1280);
+  EXPECT_EQ(v.source.v4l2.height, 720);
+  EXPECT_EQ(v.source.v4l2.fps, 15);
+  EXPECT_EQ(v.source.v4l2.buffers, 6);
+  EXPECT_EQ(v.source.v4l2.timeout_ms, 2500);
+  const Config l = parse_config(
+      "[source]\nkind = \"libcamera\"\ncamera = \"/base/imx219\"\nwidth = 800\n", "l.toml");
+  EXPECT_EQ(l.source.kind, SourceKind::libcamera);
+  EXPECT_EQ(l.source.libcamera.camera, "/base/imx219");
+  EXPECT_EQ(l.source.libcamera.width, 800);
+  EXPECT_EQ(l.source.libcamera.height, 480);
+  EXPECT_FALSE(same_source(v.source, l.source));
+}
+
+TEST(Config, WatchKeys) {
+  const Config c =
+      parse_config("[source]\ninbox = \"/srv/in\"\nafter = \"keep\"\nattempts = 5\n", "w");
+  EXPECT_EQ(c.source.kind, SourceKind::watch);
+  EXPECT_EQ(inbox_path(c), "/srv/in");
+  EXPECT_TRUE(c.source.keep_inputs);
+  EXPECT_EQ(c.source.attempts, 5);
+}
+
+struct BadCase {
+  const char* toml;
+  const char* message;  // expected in the error
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.message; }
+
+class BadConfig : public testing::TestWithParam<BadCase> {};
+
+TEST_P(BadConfig, IsRefusedNamingTheKey) {
+  try {
+    parse_config(GetParam().toml, "cfg.toml");
+    FAIL() << "accepted: " << GetParam().toml;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::config);
+    EXPECT_NE(std::string(e.what()).find(GetParam().message), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("cfg.toml:", 0), 0u) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Keys, BadConfig,
+    testing::Values(BadCase{"[source]\nkind = \"usb\"\n", "source.kind"},
+                    BadCase{"[source]\nfsp = 3\n", "source.fsp: unknown key"},
+                    BadCase{"[source]\nkind = \"replay\"\n", "source.path"},
+                    BadCase{"[source]\nfps = -1\n", "source.fps"},
+                    BadCase{"[source]\nfps = \"fast\"\n", "source.fps"},
+                    BadCase{"[source]\nloop = -2\n", "source.loop"},
+                    BadCase{"[source]\nloop = 1.5\n", "source.loop"},
+                    BadCase{"[source]\nmax_fps = -1\n", "source.max_fps"},
+                    BadCase{"[source]\nafter = \"shred\"\n", "source.after"},
+                    BadCase{"[source]\nattempts = 0\n", "source.attempts"},
+                    BadCase{"[source]\nlive = 1\n", "source.live"},
+                    BadCase{"[source]\nkind = \"v4l2\"\nfps = 29.97\n", "source.fps"},
+                    BadCase{"[source]\nformat = \"h264\"\n", "source.format"},
+                    BadCase{"[source]\nbuffers = 0\n", "source.buffers"},
+                    BadCase{"[source]\nwidth = 0\n", "source.width"},
+                    BadCase{"[pipeline]\ngrid_step = 0\n", "pipeline.grid_step"},
+                    BadCase{"[pipeline]\ncanny_low = \"low\"\n", "pipeline.canny_low"},
+                    BadCase{"[pipeline]\nmode = \"nope\"\n", "pipeline.mode"},
+                    BadCase{"[pipeline]\nnot_a_param = 1\n", "pipeline.not_a_param: unknown key"},
+                    BadCase{"[pipeline]\nmax_pixels = [1]\n", "pipeline.max_pixels"},
+                    BadCase{"[output]\nformats = [\"om\", \"gltf\"]\n", "output.formats"},
+                    BadCase{"[output]\nformats = []\n", "output.formats"},
+                    BadCase{"[output]\nformats = [\"om\", \"om\"]\n", "output.formats"},
+                    BadCase{"[output]\nformats = \"om\"\n", "output.formats"},
+                    BadCase{"[output]\nkeep = -1\n", "output.keep"},
+                    BadCase{"[output]\nspool = \"\"\n", "output.spool"},
+                    BadCase{"[output]\nsppol = \"/x\"\n", "output.sppol: unknown key"},
+                    BadCase{"[sauce]\nkind = \"watch\"\n", "sauce: unknown table"},
+                    BadCase{"source = 3\n", "source"},
+                    BadCase{"[source]\nkind = \"watch\"\n\nfps = = 3\n", "cfg.toml:4"}));
+
+TEST(Config, ErrorsCarryTheLine) {
+  try {
+    parse_config("[source]\nkind = \"watch\"\nfps = -3\n", "cfg.toml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("cfg.toml:3: source.fps", 0), 0u) << e.what();
+  }
+}
+
+TEST(Config, MissingFileNamesIt) {
+  try {
+    load_config("/nonexistent/shadescan.toml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::config);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/shadescan.toml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace shadescan

@@ -1,0 +1,308 @@
+// The real shadescand binary, run on generated inputs: replay, watch folder with bad files,
+// SIGTERM mid-stream, SIGHUP reload, bad configuration. Every wait is bounded.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "support.hpp"
+
+namespace shadescan::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string replay_config(const fs::path& frames, const fs::path& spool, const std::string& extra) {
+  return "[source]\nkind = \"replay\"\npath = \"" + frames.string() + "\"\n" + extra +
+         "\n[output]\nspool = \"" + spool.string() + "\"\nformats = [\"om\", \"ply\"]\n";
+}
+
+std::string watch_config(const fs::path& inbox, const fs::path& spool, const std::string& after) {
+  return "[source]\nkind = \"watch\"\ninbox = \"" + inbox.string() + "\"\nafter = \"" + after +
+         "\"\n[output]\nspool = \"" + spool.string() + "\"\n";
+}
+
+// Every model file in out/ has its record and every ok record its model files.
+void expect_complete(const fs::path& out) {
+  std::set<std::string> ids;
+  for (const std::string& n : names(out, ".json")) ids.insert(n.substr(0, n.find('.')));
+  for (const std::string& n : names(out)) {
+    EXPECT_TRUE(ids.contains(n.substr(0, n.find('.')))) << "no record for " << n;
+  }
+  for (const std::string& id : ids) {
+    const nlohmann::json record = read_json(out / (id + ".json"));
+    for (const auto& f : record["files"]) EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << f;
+  }
+}
+
+TEST(Shadescand, ReplayOfNFramesGivesNModelsAndExitsZero) {
+  TempDir dir;
+  fs::create_directory(dir / "frames");
+  constexpr int n = 5;
+  for (int i = 0; i < n; ++i) write_disc(dir / "frames" / ("f" + std::to_string(i) + ".png"), i);
+  write_text(dir / "frames" / "README.txt", "not a frame");
+  write_text(dir / "cfg.toml", replay_config(dir / "frames", dir / "spool", "fps = 50\n"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_TRUE(daemon.started());
+  const std::optional<int> code = daemon.wait(60s);
+  ASSERT_TRUE(code) << daemon.log();
+  EXPECT_EQ(*code, 0) << daemon.log();
+
+  const fs::path out = dir / "spool" / "out";
+  const std::vector<std::string> records = names(out, ".json");
+  ASSERT_EQ(records.size(), n) << daemon.log();
+  EXPECT_EQ(names(out, ".om").size(), n);
+  EXPECT_EQ(names(out, ".ply").size(), n);
+  expect_complete(out);
+  std::string previous_capture;
+  for (int i = 0; i < n; ++i) {
+    const nlohmann::json r = read_json(out / records[i]);
+    // IDs sort by capture time: the i-th record in name order is the i-th frame.
+    EXPECT_EQ(r["input"], "f" + std::to_string(i) + ".png");
+    EXPECT_EQ(r["frame"], i);
+    EXPECT_EQ(r["id"].get<std::string>() + ".json", records[i]);
+    EXPECT_TRUE(r["ok"].get<bool>());
+    EXPECT_TRUE(r["error"].is_null());
+    EXPECT_EQ(r["mode"], "paper");
+    EXPECT_FALSE(r["params_hash"].get<std::string>().empty());
+    EXPECT_GT(r["vertices"].get<int>(), 20);
+    EXPECT_GT(r["faces"].get<int>(), 20);
+    EXPECT_TRUE(r["delta"].is_number());
+    EXPECT_TRUE(r["timings_ms"].is_object());
+    EXPECT_FALSE(r["timings_ms"].empty());
+    EXPECT_TRUE(r["warnings"].is_array());
+    const std::string captured = r["captured_at"];
+    EXPECT_EQ(captured.size(), std::string("2026-12-13T03:38:03.123456Z").size()) << captured;
+    EXPECT_EQ(captured.back(), 'Z');
+    EXPECT_GT(captured, previous_capture);
+    previous_capture = captured;
+  }
+  const nlohmann::json status = read_json(dir / "spool" / "status.json");
+  EXPECT_EQ(status["state"], "stopped");
+  EXPECT_EQ(status["source_state"], "finished");
+  EXPECT_EQ(status["frames_captured"], n);
+  EXPECT_EQ(status["frames_published"], n);
+  EXPECT_EQ(status["frames_failed"], 0);
+  EXPECT_EQ(status["frames_dropped"], 0);
+  for (const char* key : {"started_at", "reconnects", "fps", "last_error"})
+    EXPECT_TRUE(status.contains(key)) << key;
+  EXPECT_TRUE(names(dir / "spool" / "tmp").empty());
+  // sd-daemon priority prefixes on every log line.
+  const std::string log = daemon.log();
+  EXPECT_NE(log.find("<5>"), std::string::npos) << log;
+  EXPECT_NE(log.find("<6>published"), std::string::npos) << log;
+}
+
+TEST(Shadescand, KeepRetainsOnlyTheNewestRecords) {
+  TempDir dir;
+  fs::create_directory(dir / "frames");
+  for (int i = 0; i < 5; ++i) write_disc(dir / "frames" / ("f" + std::to_string(i) + ".png"), i);
+  write_text(dir / "cfg.toml",
+             replay_config(dir / "frames", dir / "spool", "fps = 0\n") + "keep = 2\n");
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_EQ(daemon.wait(60s), 0) << daemon.log();
+  const std::vector<std::string> records = names(dir / "spool" / "out", ".json");
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(read_json(dir / "spool" / "out" / records[0])["input"], "f3.png");
+  EXPECT_EQ(read_json(dir / "spool" / "out" / records[1])["input"], "f4.png");
+  EXPECT_EQ(names(dir / "spool" / "out").size(), 6u);  // two records, two .om, two .ply
+}
+
+TEST(Shadescand, ReplayFrameWithoutObjectGetsAFailedRecordAndTheDaemonGoesOn) {
+  TempDir dir;
+  fs::create_directory(dir / "frames");
+  write_disc(dir / "frames" / "a.png", 1);
+  cv::imwrite((dir / "frames" / "b.png").string(),
+              cv::Mat(120, 120, CV_8UC3, cv::Scalar(40, 40, 40)));
+  write_text(dir / "frames" / "c.png", "garbage, not a png");
+  write_disc(dir / "frames" / "d.png", 2);
+  write_text(dir / "cfg.toml", replay_config(dir / "frames", dir / "spool", "fps = 0\n"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  const std::optional<int> code = daemon.wait(60s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << daemon.log();
+  const fs::path out = dir / "spool" / "out";
+  std::map<std::string, nlohmann::json> by_input;
+  for (const std::string& n : names(out, ".json")) {
+    const nlohmann::json r = read_json(out / n);
+    by_input[r["input"]] = r;
+  }
+  ASSERT_EQ(by_input.size(), 4u) << daemon.log();
+  EXPECT_TRUE(by_input["a.png"]["ok"].get<bool>());
+  EXPECT_FALSE(by_input["b.png"]["ok"].get<bool>());
+  EXPECT_EQ(by_input["b.png"]["error_kind"], "no_object");
+  EXPECT_EQ(by_input["c.png"]["error_kind"], "bad_input");
+  EXPECT_TRUE(by_input["c.png"]["files"].empty());
+  EXPECT_TRUE(by_input["d.png"]["ok"].get<bool>());
+  EXPECT_EQ(names(out, ".om").size(), 2u);
+  const nlohmann::json status = read_json(dir / "spool" / "status.json");
+  EXPECT_EQ(status["frames_published"], 2);
+  EXPECT_EQ(status["frames_failed"], 2);
+}
+
+TEST(Shadescand, WatchPublishesGoodInputsAndQuarantinesTheRest) {
+  TempDir dir;
+  const fs::path inbox = dir / "spool" / "inbox", spool = dir / "spool";
+  fs::create_directories(inbox);
+  // Backlog present at start...
+  write_disc(inbox / "good1.png", 1);
+  write_disc(inbox / "good2.jpg", 2);
+  write_text(inbox / "empty.png", "");
+  write_text(inbox / "notes.txt", "hello, not an image\n");
+  {
+    std::vector<unsigned char> png;
+    cv::imencode(".png", disc_image(3), png);
+    png.resize(png.size() / 2);
+    std::ofstream(inbox / "truncated.png", std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  }
+  write_disc(dir / "outside.png", 4);
+  fs::create_symlink(dir / "outside.png", inbox / "link.png");
+  write_disc(inbox / ".hidden.png", 5);
+  write_disc(inbox / "writing.png.part", 6);
+  write_disc(inbox / "writing.tmp", 7);
+  write_text(dir / "cfg.toml", watch_config(inbox, spool, "keep"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_TRUE(daemon.started());
+  // ...and inputs arriving while it runs.
+  ASSERT_TRUE(wait_until([&] { return fs::exists(spool / "status.json"); }, 20s)) << daemon.log();
+  drop_into(inbox, "good3.png", 8);
+  const std::vector<std::string> bad = {"empty.png", "link.png", "notes.txt", "truncated.png"};
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return names(spool / "out", ".json").size() == 3 &&
+               names(spool / "failed", ".json").size() == bad.size();
+      },
+      30s))
+      << daemon.log();
+  daemon.signal(SIGTERM);
+  const std::optional<int> code = daemon.wait(10s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << daemon.log();
+
+  std::set<std::string> published;
+  for (const std::string& n : names(spool / "out", ".json")) {
+    const nlohmann::json r = read_json(spool / "out" / n);
+    EXPECT_TRUE(r["ok"].get<bool>()) << r.dump();
+    published.insert(r["input"]);
+  }
+  EXPECT_EQ(published, (std::set<std::string>{"good1.png", "good2.jpg", "good3.png"}));
+  EXPECT_EQ(names(spool / "out", ".om").size(), 3u);
+  // after = "keep": published inputs moved to done/.
+  EXPECT_EQ(names(spool / "done"),
+            (std::vector<std::string>{"good1.png", "good2.jpg", "good3.png"}));
+  for (const std::string& n : bad) {
+    EXPECT_TRUE(fs::exists(fs::symlink_status(spool / "failed" / n))) << n;
+    const nlohmann::json why = read_json(spool / "failed" / (n + ".json"));
+    EXPECT_FALSE(why["ok"].get<bool>());
+    EXPECT_EQ(why["input"], n);
+    EXPECT_EQ(why["error_kind"], "bad_input") << why.dump();
+    EXPECT_FALSE(why["error"].get<std::string>().empty());
+  }
+  EXPECT_TRUE(fs::is_symlink(spool / "failed" / "link.png"));  // moved, never followed
+  EXPECT_TRUE(fs::exists(dir / "outside.png"));
+  // Ignored names stay where the writer left them.
+  EXPECT_EQ(names(inbox),
+            (std::vector<std::string>{".hidden.png", "writing.png.part", "writing.tmp"}));
+  EXPECT_TRUE(names(spool / "processing").empty());
+  const nlohmann::json status = read_json(spool / "status.json");
+  EXPECT_EQ(status["frames_published"], 3);
+  EXPECT_EQ(status["frames_failed"], 4);
+}
+
+TEST(Shadescand, SigtermMidStreamExitsZeroPromptlyWithNoPartialFiles) {
+  TempDir dir;
+  fs::create_directory(dir / "frames");
+  for (int i = 0; i < 3; ++i)
+    write_disc(dir / "frames" / ("f" + std::to_string(i) + ".png"), i, 240);
+  write_text(dir / "cfg.toml",
+             replay_config(dir / "frames", dir / "spool", "fps = 100\nloop = 0\n"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_TRUE(wait_until([&] { return names(dir / "spool" / "out", ".json").size() >= 4; }, 30s))
+      << daemon.log();
+  const auto sent = std::chrono::steady_clock::now();
+  daemon.signal(SIGTERM);
+  const std::optional<int> code = daemon.wait(5s);
+  ASSERT_TRUE(code) << "still running 5 s after SIGTERM";
+  EXPECT_EQ(*code, 0) << daemon.log();
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, 5s);
+  expect_complete(dir / "spool" / "out");
+  EXPECT_TRUE(names(dir / "spool" / "tmp").empty());
+  EXPECT_EQ(read_json(dir / "spool" / "status.json")["state"], "stopped");
+}
+
+TEST(Shadescand, SighupAppliesAValidConfigAndKeepsTheOldOneOnAnInvalid) {
+  TempDir dir;
+  const fs::path inbox = dir / "inbox", spool = dir / "spool";
+  fs::create_directories(inbox);
+  write_text(dir / "cfg.toml", watch_config(inbox, spool, "delete"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_TRUE(wait_until([&] { return fs::exists(spool / "status.json"); }, 20s));
+  drop_into(inbox, "a.png", 1);
+  ASSERT_TRUE(wait_until([&] { return names(spool / "out", ".json").size() == 1; }, 20s));
+  EXPECT_EQ(names(spool / "out", ".stl").size(), 0u);
+
+  write_text(dir / "cfg.toml", watch_config(inbox, spool, "delete") + "bogus_key = 1\n");
+  daemon.signal(SIGHUP);
+  ASSERT_TRUE(
+      wait_until([&] { return daemon.log().find("output.bogus_key") != std::string::npos; }, 10s))
+      << daemon.log();
+  EXPECT_TRUE(daemon.running());
+
+  write_text(dir / "cfg.toml", watch_config(inbox, spool, "delete") + "formats = [\"stl\"]\n");
+  daemon.signal(SIGHUP);
+  ASSERT_TRUE(wait_until([&] { return daemon.log().find("applied") != std::string::npos; }, 10s))
+      << daemon.log();
+  drop_into(inbox, "b.png", 2);
+  ASSERT_TRUE(wait_until([&] { return names(spool / "out", ".json").size() == 2; }, 20s));
+  EXPECT_EQ(names(spool / "out", ".stl").size(), 1u);
+  daemon.signal(SIGINT);
+  const std::optional<int> code = daemon.wait(5s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0);
+}
+
+TEST(Shadescand, BadConfigurationExitsTwoNamingTheKey) {
+  TempDir dir;
+  struct Case {
+    std::string toml;
+    std::string key;
+  };
+  const std::vector<Case> cases = {
+      {"[source]\nkind = \"replay\"\npath = \"x\"\nfsp = 3\n", "source.fsp"},
+      {"[source]\nkind = \"usb\"\n", "source.kind"},
+      {"[output]\nformats = [\"om\", \"gltf\"]\n", "output.formats"},
+      {"[output]\nkeep = -1\n", "output.keep"},
+      {"[pipeline]\ngrid_step = 0\n", "pipeline.grid_step"},
+      {"[pipeline]\nnot_a_param = 1\n", "pipeline.not_a_param"},
+      {"[source]\nkind = \"watch\"\nafter = \"shred\"\n", "source.after"},
+      {"[sauce]\nkind = \"watch\"\n", "sauce"},
+  };
+  for (const Case& c : cases) {
+    write_text(dir / "cfg.toml", c.toml);
+    DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+    const std::optional<int> code = daemon.wait(10s);
+    ASSERT_TRUE(code) << c.toml;
+    EXPECT_EQ(*code, 2) << c.toml;
+    EXPECT_NE(daemon.log().find(c.key), std::string::npos) << c.key << " in " << daemon.log();
+    fs::remove(dir / "log");
+  }
+  DaemonProcess missing(dir / "no-such.toml", dir / "log");
+  EXPECT_EQ(missing.wait(10s), 2);
+  EXPECT_NE(missing.log().find("no-such.toml"), std::string::npos);
+}
+
+TEST(Shadescand, HelpAndCheckConfig) {
+  TempDir dir;
+  DaemonProcess help(dir / "none.toml", dir / "log", {"--help"});
+  EXPECT_EQ(help.wait(10s), 0);
+  write_text(dir / "cfg.toml", read_file(source_dir() / "config" / "shadescan.toml"));
+  DaemonProcess check(dir / "cfg.toml", dir / "log", {"--check-config"});
+  EXPECT_EQ(check.wait(10s), 0) << check.log();
+  DaemonProcess demo(source_dir() / "config" / "replay-demo.toml", dir / "log", {"--check-config"});
+  EXPECT_EQ(demo.wait(10s), 0) << demo.log();
+  DaemonProcess bad(dir / "cfg.toml", dir / "log", {"--no-such-flag"});
+  EXPECT_EQ(bad.wait(10s), 2);
+}
+
+}  // namespace
+}  // namespace shadescan::test

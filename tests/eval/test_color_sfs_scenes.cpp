@@ -1,0 +1,68 @@
+// The color-sfs stages on ground-truth scenes: paints, albedo, metric depth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/albedo.hpp"
+#include "pipeline/color_sfs.hpp"
+#include "pipeline/materials.hpp"
+#include "synth/scene.hpp"
+
+namespace shadescan {
+namespace {
+
+// The scene's true albedo in V units (max channel), per distinct paint, sorted.
+std::vector<double> true_albedos(const synth::Scene& s) {
+  std::vector<double> out;
+  for (int y = 0; y < s.mask.rows; ++y) {
+    for (int x = 0; x < s.mask.cols; ++x) {
+      if (s.mask.at<unsigned char>(y, x) == 0) continue;
+      const auto& a = s.albedo.at<cv::Vec3f>(y, x);
+      const double v = std::max({a[0], a[1], a[2]});
+      if (std::none_of(out.begin(), out.end(), [&](double o) { return std::abs(o - v) < 1e-4; })) {
+        out.push_back(v);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Materials, FindsEveryPaintOfThePatchesScene) {
+  const auto scene = synth::patches();
+  const Materials m = segment_materials(scene.image, scene.mask, {});
+  EXPECT_EQ(m.chroma.size(), 7u);  // the orange base and six patches
+  EXPECT_EQ(std::accumulate(m.pixels.begin(), m.pixels.end(), 0), cv::countNonZero(scene.mask));
+}
+
+TEST(Albedo, RecoversPaintsFromTheirBordersEvenOffTheTop) {
+  // Most patches never face the camera; their albedo comes from the ratio across their border.
+  const auto scene = synth::patches();
+  const Materials m = segment_materials(scene.image, scene.mask, {});
+  auto found = material_albedo(value_image(scene.image), scene.mask, m, 99);
+  std::sort(found.begin(), found.end());
+  const auto truth = true_albedos(scene);
+  ASSERT_EQ(found.size(), truth.size());
+  for (std::size_t i = 0; i < truth.size(); ++i) EXPECT_NEAR(found[i], truth[i], 0.02) << i;
+}
+
+TEST(ColorSfs, TheVaseComesOutAsHalfCirclesInPx) {
+  // With the light at the camera the solve is metric: depth in px like x and y.
+  const auto scene = synth::vase();
+  Params p;
+  p.sfs_downsample = 1;
+  const ShadingDepth sfs = color_sfs(scene.image, scene.mask, p);
+  const int row = scene.mask.rows / 2;
+  double peak = 0, truth = 0;
+  for (int x = 0; x < scene.mask.cols; ++x) {
+    peak = std::max(peak, static_cast<double>(sfs.depth.at<float>(row, x)));
+    truth = std::max(truth, static_cast<double>(scene.depth.at<float>(row, x)));
+  }
+  EXPECT_NEAR(peak, truth, 0.1 * truth);
+}
+
+}  // namespace
+}  // namespace shadescan

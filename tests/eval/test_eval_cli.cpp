@@ -1,0 +1,69 @@
+// `shadescan eval` as a user runs it: real binary, real files, exit codes.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "support/run_command.hpp"
+
+namespace shadescan {
+namespace {
+
+using test::TempDir;
+namespace fs = std::filesystem;
+
+using test::run_shadescan;
+
+TEST(EvalCli, WritesTheTableCsvChartAndRenders) {
+  TempDir dir;
+  const auto out = dir / "results";
+  const auto r = run_shadescan({"eval", "--scenes", "sphere-plate", "--modes", "value,paper",
+                                "--out", out.string(), "--renders", "--views", "front,iso"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| sphere-plate |"), std::string::npos) << r.out;
+
+  const std::string csv = test::read_file(out / "eval.csv");
+  std::istringstream lines(csv);
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(lines, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u) << csv;
+  EXPECT_EQ(rows[0], "scene,mode,nrmse,correlation,vertices,ms,error");
+  EXPECT_EQ(rows[1].rfind("sphere-plate,value,0.3", 0), 0u) << rows[1];  // ~0.31
+  EXPECT_EQ(rows[2].rfind("sphere-plate,paper,0.0", 0), 0u) << rows[2];  // ~0.02
+
+  EXPECT_EQ(test::read_file(out / "eval.md"), r.out.substr(r.out.find("| scene |")));
+  const cv::Mat chart = cv::imread((out / "eval-chart.png").string());
+  EXPECT_GT(chart.cols, 200);
+  for (const char* name : {"sphere-plate-value-front.png", "sphere-plate-paper-iso.png"}) {
+    const cv::Mat picture = cv::imread((out / "renders" / name).string());
+    EXPECT_EQ(picture.size(), cv::Size(640, 480)) << name;
+  }
+  // Nothing half-written is left behind.
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
+}
+
+TEST(EvalCli, UnknownSceneOrModeIsUsageAndWritesNothing) {
+  TempDir dir;
+  const auto out = dir / "results";
+  EXPECT_EQ(run_shadescan({"eval", "--scenes", "teapot", "--out", out.string()}).exit_code, 2);
+  EXPECT_EQ(run_shadescan({"eval", "--modes", "magic", "--out", out.string()}).exit_code, 2);
+  EXPECT_EQ(run_shadescan({"eval", "--size", "64", "--out", out.string()}).exit_code, 2);
+  EXPECT_EQ(run_shadescan({"eval", "--set", "sfs_downsample=0", "--out", out.string()}).exit_code,
+            2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(EvalCli, AnUnwritableOutputIsAnIoError) {
+  TempDir dir;
+  const auto blocker = dir / "file";
+  { std::ofstream(blocker) << "x"; }
+  const auto r = run_shadescan(
+      {"eval", "--scenes", "vase", "--modes", "value", "--out", (blocker / "sub").string()});
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+}
+
+}  // namespace
+}  // namespace shadescan

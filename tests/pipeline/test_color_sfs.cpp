@@ -1,0 +1,124 @@
+// The color-sfs stages on hand-made inputs: shading on awkward colours, rim seeds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/color_sfs.hpp"
+
+namespace shadescan {
+namespace {
+
+TEST(Shading, IsFiniteAndClampedOnBlackGreyAndWhitePixels) {
+  // Black, mid grey, white and a saturated red on one object: no NaN, S within [min, 1].
+  cv::Mat bgr(40, 160, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8U);
+  mask(cv::Rect(0, 10, 160, 20)).setTo(255);
+  bgr(cv::Rect(0, 10, 40, 20)).setTo(cv::Scalar(0, 0, 0));
+  bgr(cv::Rect(40, 10, 40, 20)).setTo(cv::Scalar(128, 128, 128));
+  bgr(cv::Rect(80, 10, 40, 20)).setTo(cv::Scalar(255, 255, 255));
+  bgr(cv::Rect(120, 10, 40, 20)).setTo(cv::Scalar(0, 0, 200));
+  Params p;
+  p.sfs_downsample = 1;  // maps at the image's own size
+  const ShadingDepth sfs = color_sfs(bgr, mask, p);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(sfs.shading, &lo, &hi, nullptr, nullptr, mask);
+  EXPECT_GE(lo, p.sfs_min_shading - 1e-6);
+  EXPECT_LE(hi, 1.0);
+  cv::minMaxLoc(sfs.depth, &lo, &hi);
+  EXPECT_TRUE(std::isfinite(lo) && std::isfinite(hi));
+  EXPECT_GE(lo, 0.0);
+  for (double a : sfs.albedo) EXPECT_GT(a, 0.0);
+}
+
+// A hemisphere of radius r, grey paint, with a band of near-black paint across its middle.
+cv::Mat banded_hemisphere(int size, double r, bool band, cv::Mat& mask) {
+  cv::Mat bgr(size, size, CV_8UC3, cv::Scalar::all(255));
+  mask = cv::Mat::zeros(size, size, CV_8U);
+  const double c = (size - 1) / 2.0;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const double r2 = (x - c) * (x - c) + (y - c) * (y - c);
+      if (r2 >= r * r) continue;
+      const double s = std::sqrt(r * r - r2) / r;  // n.l with the light at the camera
+      const double albedo = band && std::abs(y - c) < 10 ? 0.02 : 0.8;
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b::all(cv::saturate_cast<unsigned char>(255 * albedo * s));
+      mask.at<unsigned char>(y, x) = 255;
+    }
+  }
+  return bgr;
+}
+
+TEST(ColorSfs, ABlackBandTakesTheShapeAroundIt) {
+  cv::Mat mask;
+  Params p;
+  p.sfs_downsample = 1;
+  const ShadingDepth plain = color_sfs(banded_hemisphere(241, 100, false, mask), mask, p);
+  const ShadingDepth banded = color_sfs(banded_hemisphere(241, 100, true, mask), mask, p);
+  // Read as shading, the band would be walls of slope 50 (a ridge hundreds of px high); filled
+  // in from the grey paint around it, the dome stays within 7 % of the dome without the band
+  // (measured: 4 to 5.5 px of 70 to 90 px, at most 6.1 %).
+  for (const cv::Point at : {cv::Point(120, 120), cv::Point(60, 120), cv::Point(120, 100)}) {
+    EXPECT_NEAR(banded.depth.at<float>(at), plain.depth.at<float>(at),
+                0.07 * plain.depth.at<float>(at))
+        << at;
+  }
+  EXPECT_GT(plain.depth.at<float>(120, 120), 80.0f);  // the first step off the rim is short
+}
+
+TEST(ColorSfs, AnObjectBlackAllOverComesOutFlat) {
+  cv::Mat bgr(120, 160, CV_8UC3, cv::Scalar::all(255));
+  cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8U);
+  cv::circle(bgr, {80, 60}, 40, cv::Scalar::all(0), cv::FILLED);
+  cv::circle(mask, {80, 60}, 40, cv::Scalar(255), cv::FILLED);
+  Params p;
+  p.sfs_downsample = 1;
+  const ShadingDepth sfs = color_sfs(bgr, mask, p);
+  double hi = 0;
+  cv::minMaxLoc(sfs.depth, nullptr, &hi);
+  EXPECT_LT(hi, 20.0);  // not a cone of slope 50 (2000 px high)
+}
+
+TEST(RimSeeds, SeedOnlyWhereTheSilhouetteIsARim) {
+  // A bar whose left half is a cylinder lying along it (S rising from the long sides inwards, a
+  // rim) and whose right half is uniformly dark (a cliff: dark, but not rising inwards).
+  cv::Mat mask = cv::Mat::zeros(40, 80, CV_8U);
+  mask(cv::Rect(10, 10, 60, 20)).setTo(255);
+  cv::Mat shading(mask.size(), CV_32F, cv::Scalar(1));
+  for (int y = 10; y < 30; ++y) {
+    const double d = std::min(y - 10, 29 - y) + 0.5;  // px from the long sides
+    shading(cv::Rect(10, y, 30, 1)).setTo(std::min(1.0, std::sqrt(2 * d / 10.0)));
+  }
+  shading(cv::Rect(40, 10, 30, 20)).setTo(0.2);
+  const cv::Mat seeds = rim_seeds(shading, mask, 0.5);
+  EXPECT_EQ(seeds.at<unsigned char>(9, 25), 255);   // above the cylinder
+  EXPECT_EQ(seeds.at<unsigned char>(30, 25), 255);  // below it
+  EXPECT_EQ(seeds.at<unsigned char>(9, 55), 0);     // above the dark flat half
+  EXPECT_EQ(seeds.at<unsigned char>(20, 70), 0);    // at its end
+  EXPECT_EQ(cv::countNonZero(seeds & mask), 0);
+}
+
+TEST(ColorSfs, SampleDepthReadsTheGridAtFullResolutionPixels) {
+  // Grid point j sits on pixel 2 j + 1 for a factor of 2: pixel 5 is grid 2, pixel 6 halfway.
+  cv::Mat grid(4, 4, CV_32F);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 4; ++x) grid.at<float>(y, x) = static_cast<float>(10 * y + x);
+  }
+  EXPECT_DOUBLE_EQ(sample_depth(grid, {5, 3}, 2), 12.0);
+  EXPECT_DOUBLE_EQ(sample_depth(grid, {6, 3}, 2), 12.5);
+  EXPECT_DOUBLE_EQ(sample_depth(grid, {0, 0}, 2), 0.0);   // clamped at the edge
+  EXPECT_DOUBLE_EQ(sample_depth(grid, {2, 1}, 1), 12.0);  // factor 1: the pixel itself
+}
+
+TEST(RimSeeds, APartWithNoRimIsSeededAllRound) {
+  cv::Mat mask = cv::Mat::zeros(30, 60, CV_8U);
+  mask(cv::Rect(10, 10, 40, 10)).setTo(255);
+  const cv::Mat shading(mask.size(), CV_32F, cv::Scalar(1));
+  const cv::Mat seeds = rim_seeds(shading, mask, 0.35);
+  EXPECT_EQ(seeds.at<unsigned char>(15, 9), 255);
+  EXPECT_EQ(seeds.at<unsigned char>(15, 50), 255);
+  EXPECT_EQ(seeds.at<unsigned char>(20, 30), 255);
+}
+
+}  // namespace
+}  // namespace shadescan
