@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <initializer_list>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -122,6 +123,16 @@ void put(std::string& s, float v) {
 
 // OpenMesh 9.0's OBJ writer cannot reference a texture: it writes a material file (named
 // `.mat`) only for face colours, with Kd entries and no map_Kd, and refuses vertex colours.
+// One OBJ line: the tag, then the values separated by spaces.
+void put_line(std::string& s, const char* tag, std::initializer_list<float> values) {
+  s += tag;
+  for (float x : values) {
+    s += ' ';
+    put(s, x);
+  }
+  s += '\n';
+}
+
 // The OBJ subset we need (v, vt, vn, one material, triangle faces) is a few lines of text.
 std::string obj_text(const Model& m, const std::string& stem) {
   std::string s;
@@ -131,36 +142,20 @@ std::string obj_text(const Model& m, const std::string& stem) {
   s += "mtllib " + stem + ".mtl\n";
   for (const auto v : m.vertices()) {
     const auto& p = m.point(v);
-    s += "v ";
-    put(s, p[0]);
-    s += ' ';
-    put(s, p[1]);
-    s += ' ';
-    put(s, p[2]);
-    s += '\n';
+    put_line(s, "v", {p[0], p[1], p[2]});
   }
   const bool has_uv = m.has_vertex_texcoords2D();
   const bool has_n = m.has_vertex_normals();
   if (has_uv) {
     for (const auto v : m.vertices()) {
       const auto& t = m.texcoord2D(v);
-      s += "vt ";
-      put(s, t[0]);
-      s += ' ';
-      put(s, t[1]);
-      s += '\n';
+      put_line(s, "vt", {t[0], t[1]});
     }
   }
   if (has_n) {
     for (const auto v : m.vertices()) {
       const auto& n = m.normal(v);
-      s += "vn ";
-      put(s, n[0]);
-      s += ' ';
-      put(s, n[1]);
-      s += ' ';
-      put(s, n[2]);
-      s += '\n';
+      put_line(s, "vn", {n[0], n[1], n[2]});
     }
   }
   s += "usemtl " + stem + "\n";

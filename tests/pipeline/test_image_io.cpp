@@ -17,6 +17,7 @@
 
 #include "pipeline/error.hpp"
 #include "pipeline/image_io.hpp"
+#include "support/error_kind.hpp"
 
 namespace shadescan {
 namespace {
@@ -47,17 +48,6 @@ Bytes encode(const std::string& ext, const cv::Mat& m, const std::vector<int>& p
   Bytes b;
   EXPECT_TRUE(cv::imencode(ext, m, b, params)) << ext;
   return b;
-}
-
-ErrorKind kind_of(const std::function<void()>& f, std::string* message = nullptr) {
-  try {
-    f();
-  } catch (const Error& e) {
-    if (message) *message = e.what();
-    return e.kind();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return ErrorKind::device;
 }
 
 void expect_header(const Bytes& b, const std::string& format, int w, int h) {
@@ -158,7 +148,7 @@ TEST(ImageHeader, NonImagesAreBadInput) {
   noise[0] = 0x13;  // keep the noise from starting with a real signature by chance
   for (const Bytes& b : {Bytes{}, Bytes(text.begin(), text.end()), Bytes(1000, 0), noise}) {
     std::string msg;
-    EXPECT_EQ(kind_of([&] { read_image_header(b); }, &msg), ErrorKind::bad_input);
+    EXPECT_EQ(test::thrown_kind([&] { read_image_header(b); }, &msg), ErrorKind::bad_input);
     EXPECT_NE(msg.find("not an image"), std::string::npos) << msg;
   }
 }
@@ -168,7 +158,7 @@ TEST(ImageHeader, SignatureWithCutHeaderIsBadInput) {
   const Bytes jpg = encode(".jpg", gradient());
   for (const Bytes& whole : {png, jpg}) {
     const Bytes head(whole.begin(), whole.begin() + 10);
-    EXPECT_EQ(kind_of([&] { read_image_header(head); }), ErrorKind::bad_input);
+    EXPECT_EQ(test::thrown_kind([&] { read_image_header(head); }), ErrorKind::bad_input);
   }
 }
 
@@ -189,7 +179,7 @@ TEST(DecodeImage, SixtyMegapixelsRefusedFromTheHeader) {
   const Bytes b = huge_png_header();
   expect_header(b, "png", 10000, 6000);
   std::string msg;
-  EXPECT_EQ(kind_of([&] { decode_image(b, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(b, limit); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("10000x6000"), std::string::npos) << msg;
   EXPECT_NE(msg.find("60000000"), std::string::npos) << msg;
   EXPECT_NE(msg.find("50000000"), std::string::npos) << msg;
@@ -198,7 +188,7 @@ TEST(DecodeImage, SixtyMegapixelsRefusedFromTheHeader) {
 TEST(DecodeImage, LimitIsInclusive) {
   const Bytes b = encode(".png", gradient());
   EXPECT_EQ(decode_image(b, W * H).size(), cv::Size(W, H));
-  EXPECT_EQ(kind_of([&] { decode_image(b, W * H - 1); }), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(b, W * H - 1); }), ErrorKind::bad_input);
 }
 
 TEST(DecodeImage, TruncatedFilesRefused) {
@@ -207,7 +197,8 @@ TEST(DecodeImage, TruncatedFilesRefused) {
     ASSERT_EQ(decode_image(whole, limit).size(), cv::Size(W, H)) << ext;
     const Bytes half(whole.begin(), whole.begin() + static_cast<long>(whole.size() / 2));
     std::string msg;
-    EXPECT_EQ(kind_of([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input) << ext;
+    EXPECT_EQ(test::thrown_kind([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input)
+        << ext;
     EXPECT_NE(msg.find("truncated"), std::string::npos) << ext << ": " << msg;
   }
 }
@@ -248,7 +239,7 @@ TEST(DecodeImage, TiffWithMissingStripRefused) {
   EXPECT_EQ(m.at<cv::Vec3b>(7, 7), cv::Vec3b(99, 99, 99));
   const Bytes half(whole.begin(), whole.end() - W * H / 2);
   std::string msg;
-  EXPECT_EQ(kind_of([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
 }
 
@@ -256,7 +247,7 @@ TEST(DecodeImage, PngMissingOnlyIendRefused) {
   Bytes b = encode(".png", gradient());
   b.resize(b.size() - 12);  // IEND is the last 12 bytes: every data chunk is still complete
   std::string msg;
-  EXPECT_EQ(kind_of([&] { decode_image(b, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(b, limit); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("IEND"), std::string::npos) << msg;
 }
 
@@ -316,7 +307,7 @@ TEST_F(ImageFile, BadFilesAreBadInputNamingThePath) {
   };
   for (const fs::path& p : bad) {
     std::string msg;
-    EXPECT_EQ(kind_of([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input) << p;
+    EXPECT_EQ(test::thrown_kind([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input) << p;
     EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
   }
 }
@@ -325,13 +316,13 @@ TEST_F(ImageFile, FifoRefusedWithoutBlocking) {
   const fs::path p = dir / "frame.png";
   ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);
   std::string msg;
-  EXPECT_EQ(kind_of([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("fifo"), std::string::npos) << msg;
 }
 
 TEST_F(ImageFile, DeviceRefused) {
   std::string msg;
-  EXPECT_EQ(kind_of([&] { load_image("/dev/null", limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { load_image("/dev/null", limit); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("device"), std::string::npos) << msg;
 }
 
@@ -340,7 +331,7 @@ TEST_F(ImageFile, HugeFileRefusedUnread) {
   const fs::path p = write("huge.png", encode(".png", gradient()));
   fs::resize_file(p, (std::uintmax_t{1} << 30) + 1);
   std::string msg;
-  EXPECT_EQ(kind_of([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_EQ(test::thrown_kind([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("limit"), std::string::npos) << msg;
 }
 

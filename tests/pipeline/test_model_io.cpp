@@ -14,6 +14,7 @@
 
 #include "pipeline/error.hpp"
 #include "pipeline/model_io.hpp"
+#include "support/error_kind.hpp"
 
 namespace shadescan {
 namespace {
@@ -50,17 +51,6 @@ std::string slurp(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-ErrorKind kind_of(const std::function<void()>& f, std::string* message = nullptr) {
-  try {
-    f();
-  } catch (const Error& e) {
-    if (message) *message = e.what();
-    return e.kind();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return ErrorKind::device;
 }
 
 // Redirects fd 2 into a temporary file for its lifetime; `text()` returns what was written.
@@ -120,7 +110,7 @@ TEST(ModelFormats, ListAndExtensions) {
   EXPECT_EQ(format_of("s.stl"), "stl");
   for (const char* bad : {"model.txt", "model", "dir.om/", "a.om.gz"}) {
     std::string msg;
-    EXPECT_EQ(kind_of([&] { format_of(bad); }, &msg), ErrorKind::usage) << bad;
+    EXPECT_EQ(test::thrown_kind([&] { format_of(bad); }, &msg), ErrorKind::usage) << bad;
     EXPECT_NE(msg.find(bad), std::string::npos) << msg;
   }
 }
@@ -218,8 +208,9 @@ TEST_F(ModelIo, StderrStaysEmpty) {
 TEST_F(ModelIo, MissingDirectoryIsIoErrorAndWritesNothing) {
   for (const std::string& f : model_formats()) {
     std::string msg;
-    EXPECT_EQ(kind_of([&] { write_model(model, dir / "absent", "m", f, texture()); }, &msg),
-              ErrorKind::io);
+    EXPECT_EQ(
+        test::thrown_kind([&] { write_model(model, dir / "absent", "m", f, texture()); }, &msg),
+        ErrorKind::io);
     EXPECT_NE(msg.find((dir / "absent").string()), std::string::npos) << msg;
     EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
   }
@@ -230,7 +221,8 @@ TEST_F(ModelIo, FailureAfterTheFirstFileRemovesWhatWasWritten) {
   // The .mtl cannot be created (a directory holds its name) after the .obj was written.
   fs::create_directory(dir / "m.mtl");
   std::string msg;
-  EXPECT_EQ(kind_of([&] { write_model(model, dir, "m", "obj", texture()); }, &msg), ErrorKind::io);
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "m", "obj", texture()); }, &msg),
+            ErrorKind::io);
   EXPECT_NE(msg.find("m.mtl"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "m.obj"));
   EXPECT_FALSE(fs::exists(dir / "m.png"));
@@ -238,9 +230,12 @@ TEST_F(ModelIo, FailureAfterTheFirstFileRemovesWhatWasWritten) {
 }
 
 TEST_F(ModelIo, BadArgumentsAreUsageErrors) {
-  EXPECT_EQ(kind_of([&] { write_model(model, dir, "m", "vrml", texture()); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([&] { write_model(model, dir, "", "om", texture()); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([&] { write_model(model, dir, "m", "obj", cv::Mat()); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "m", "vrml", texture()); }),
+            ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "", "om", texture()); }),
+            ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "m", "obj", cv::Mat()); }),
+            ErrorKind::usage);
   EXPECT_TRUE(files_in_dir().empty());
 }
 
@@ -251,7 +246,7 @@ TEST_F(ModelIo, UnreadableModelsAreBadInput) {
   for (const fs::path& p : {dir / "junk.om", dir / "junk.ply", dir / "folder.om", dir / "absent.om",
                             dir / "notes.txt"}) {
     std::string msg;
-    EXPECT_EQ(kind_of([&] { read_model(p); }, &msg), ErrorKind::bad_input) << p;
+    EXPECT_EQ(test::thrown_kind([&] { read_model(p); }, &msg), ErrorKind::bad_input) << p;
     EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
   }
 }

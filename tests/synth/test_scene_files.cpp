@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pipeline/error.hpp"
+#include "support/error_kind.hpp"
 #include "synth/scene.hpp"
 #include "synth/scene_files.hpp"
 
@@ -70,40 +71,33 @@ TEST_F(SceneFilesTest, DepthAsExrIsExact) {
   EXPECT_EQ(cv::norm(depth, s.depth, cv::NORM_INF), 0.0);
 }
 
-ErrorKind kind_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no shadescan::Error thrown";
-  return ErrorKind::bad_input;
-}
-
 TEST_F(SceneFilesTest, BadRequestsWriteNothing) {
   const Scene s = make_scene("patches", cv::Size(160, 120));
   // A depth extension that holds no float, after a valid picture: the picture is not written.
-  EXPECT_EQ(kind_of([&] {
+  EXPECT_EQ(test::thrown_kind([&] {
               write_scene_files(s, {dir_ / "a.png", dir_ / "d.jpg", {}});
             }),
             ErrorKind::usage);
-  EXPECT_EQ(kind_of([&] { write_scene_files(s, {dir_ / "a.nope", {}, {}}); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([&] {
+  EXPECT_EQ(test::thrown_kind([&] {
+              write_scene_files(s, {dir_ / "a.nope", {}, {}});
+            }),
+            ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] {
               write_scene_files(s, {dir_ / "a.png", {}, dir_ / "a.png"});
             }),
             ErrorKind::usage);
-  EXPECT_EQ(kind_of([&] {
+  EXPECT_EQ(test::thrown_kind([&] {
               write_scene_files(s, {dir_ / "a.png", {}, dir_ / "." / "a.png"});
             }),
             ErrorKind::usage);
   fs::create_directory(dir_ / "sub.png");
-  EXPECT_EQ(kind_of([&] {
+  EXPECT_EQ(test::thrown_kind([&] {
               write_scene_files(s, {dir_ / "a.png", {}, dir_ / "sub.png"});
             }),
             ErrorKind::usage);
   fs::remove(dir_ / "sub.png");
   // A directory that does not exist, after a valid one: neither file appears.
-  EXPECT_EQ(kind_of([&] {
+  EXPECT_EQ(test::thrown_kind([&] {
               write_scene_files(s, {dir_ / "a.png", {}, dir_ / "no" / "m.png"});
             }),
             ErrorKind::io);

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/error.hpp"
+#include "support/error_kind.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan::synth {
@@ -143,31 +144,22 @@ TEST(SceneRegistry, ListsTheScenesOfIssues2And5) {
   EXPECT_EQ(scene_names(), expected);
 }
 
-ErrorKind kind_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no shadescan::Error thrown";
-  return ErrorKind::io;
-}
-
 TEST(SceneRegistry, RefusesUnknownNamesAndBadOptionsAsUsageErrors) {
-  EXPECT_EQ(kind_of([] { make_scene("teapot"); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([] { make_scene("vase", cv::Size(0, 480)); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([] { make_scene("vase", cv::Size(640, -1)); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([] { make_scene("vase", cv::Size(max_side + 1, 480)); }), ErrorKind::usage);
-  EXPECT_EQ(kind_of([] { lettered_dome(SceneOptions{{10, 10}}); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([] { make_scene("teapot"); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([] { make_scene("vase", cv::Size(0, 480)); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([] { make_scene("vase", cv::Size(640, -1)); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([] { make_scene("vase", cv::Size(max_side + 1, 480)); }),
+            ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([] { lettered_dome(SceneOptions{{10, 10}}); }), ErrorKind::usage);
   SceneOptions nan_noise;
   nan_noise.noise_sigma = std::nan("");
-  EXPECT_EQ(kind_of([&] { make_scene("vase", nan_noise); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { make_scene("vase", nan_noise); }), ErrorKind::usage);
   SceneOptions negative_noise;
   negative_noise.noise_sigma = -1;
-  EXPECT_EQ(kind_of([&] { make_scene("concave", negative_noise); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { make_scene("concave", negative_noise); }), ErrorKind::usage);
   SceneOptions infinite_offset;
   infinite_offset.offset.x = INFINITY;
-  EXPECT_EQ(kind_of([&] { make_scene("patches", infinite_offset); }), ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { make_scene("patches", infinite_offset); }), ErrorKind::usage);
 }
 
 }  // namespace
