@@ -93,12 +93,34 @@ TEST(Mesh, RingHasAHole) {
 }
 
 TEST(Mesh, ObjectsTouchingAtACornerStayManifold) {
+  // Two squares sharing one corner pixel: one outline that passes that pixel twice.
   cv::Mat mask = blank();
   cv::rectangle(mask, cv::Rect(40, 40, 80, 80), cv::Scalar(255), cv::FILLED);
-  cv::rectangle(mask, cv::Rect(120, 120, 80, 80), cv::Scalar(255), cv::FILLED);
-  Params p;
-  p.max_objects = 2;
-  expect_sound(mesh_of(mask, p), mask);
+  cv::rectangle(mask, cv::Rect(119, 119, 80, 80), cv::Scalar(255), cv::FILLED);
+  expect_sound(mesh_of(mask), mask);
+}
+
+TEST(Mesh, APinchedVertexIsSplitIntoOnePerFan) {
+  // Two squares whose rings share the corner (20, 20): after triangulation that point carries two
+  // fans of faces, which a manifold mesh needs as two vertices.
+  VertexSet v;
+  const std::vector<cv::Point2f> a{{0, 0}, {20, 0}, {20, 20}, {0, 20}};
+  const std::vector<cv::Point2f> b{{20, 20}, {40, 20}, {40, 40}, {20, 40}};
+  for (const auto* ring : {&a, &b}) {
+    const int first = static_cast<int>(v.points.size());
+    for (int i = 0; i < 4; ++i) {
+      v.points.push_back((*ring)[i]);
+      v.segments.emplace_back(first + i, first + (i + 1) % 4);
+    }
+  }
+  v.ring_points = 8;
+  const PlanarMesh m = triangulate(v);
+  cv::Mat mask = blank();
+  cv::rectangle(mask, cv::Rect(0, 0, 20, 20), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(mask, cv::Rect(20, 20, 20, 20), cv::Scalar(255), cv::FILLED);
+  expect_sound(m, mask);
+  EXPECT_EQ(m.faces.size(), 4u);
+  EXPECT_EQ(m.points.size(), 8u) << "7 distinct points, the shared corner twice";
 }
 
 TEST(Mesh, GridSpacingAndClearance) {
