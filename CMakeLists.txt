@@ -11,13 +11,23 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-# Warnings are errors for our own code only: every target below adds this interface library.
+option(SHADESCAN_WERROR "treat compiler warnings in shadescan's own code as errors" ON)
+# A comma-separated list for -fsanitize= (e.g. address,undefined), applied to every target.
+set(SHADESCAN_SANITIZE "" CACHE STRING "sanitizers for -fsanitize=, e.g. address,undefined")
+option(SHADESCAN_HEADER_CHECK "compile every library header on its own against what its target links" ON)
+
+# Warnings for our own code only: every target below adds this interface library.
 add_library(shadescan_warnings INTERFACE)
-target_compile_options(shadescan_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
+target_compile_options(shadescan_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${SHADESCAN_WERROR}>:-Werror>
   # GCC 12 reports maybe-uninitialized inside std::construct_at for OpenMesh's property vectors at
   # -O2, in system headers, on code that is correct: a known false positive of that compiler.
   # Likewise -Wrestrict inside std::string's inlined memcpy (GCC bug 105329).
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
+if(SHADESCAN_SANITIZE)
+  add_compile_options(-fsanitize=${SHADESCAN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SHADESCAN_SANITIZE})
+endif()
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 # CGAL's package ships a FindOpenMesh.cmake that cannot find Debian's OpenMesh: use the config.
@@ -35,11 +45,39 @@ foreach(dep_dirs OpenCV_INCLUDE_DIRS)
   include_directories(SYSTEM ${${dep_dirs}})
 endforeach()
 
+# The layering (README.md, "Architecture"): a library's headers are reachable as
+# "<folder>/<file>.hpp" only from targets that link it. No target exports the source root; each
+# library gets an include tree of its own in the build directory holding links to its headers,
+# and exports that. With SHADESCAN_HEADER_CHECK each header is also compiled alone against what
+# its target links, so a header that reaches into a library its target does not link fails the
+# build even when no source of the target includes it.
+#   shadescan_library(NAME HEADERS h... SOURCES s... [PUBLIC libs...] [PRIVATE libs...])
+function(shadescan_library name)
+  cmake_parse_arguments(ARG "" "" "HEADERS;SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(root ${PROJECT_BINARY_DIR}/include/${name})
+  file(REMOVE_RECURSE ${root})
+  set(checks "")
+  foreach(header ${ARG_HEADERS})
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${header})
+    get_filename_component(dir ${root}/${rel} DIRECTORY)
+    file(MAKE_DIRECTORY ${dir})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${header} ${root}/${rel} SYMBOLIC)
+    set(check ${PROJECT_BINARY_DIR}/header_check/${rel}.cpp)
+    file(CONFIGURE OUTPUT ${check} CONTENT "#include \"${rel}\"\n")
+    list(APPEND checks ${check})
+  endforeach()
+  add_library(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${root})
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE} shadescan_warnings)
+  if(SHADESCAN_HEADER_CHECK AND checks)
+    add_library(${name}_headers OBJECT ${checks})
+    target_link_libraries(${name}_headers PRIVATE ${name} ${ARG_PRIVATE} shadescan_warnings)
+  endif()
+endfunction()
+
 enable_testing()
 
-# Each folder owns its CMakeLists.txt; a folder that is not there yet is simply skipped.
-foreach(dir pipeline synth capture config daemon eval render cli tests bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# Each folder owns its CMakeLists.txt, in the order of the layers.
+foreach(dir base pipeline io capture config daemon synth eval render cli tests bench)
+  add_subdirectory(${dir})
 endforeach()

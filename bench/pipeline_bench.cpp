@@ -6,13 +6,13 @@
 
 #include <opencv2/core.hpp>
 
-#include "pipeline/cutting.hpp"
-#include "pipeline/flat_regions.hpp"
-#include "pipeline/frame_memory.hpp"
-#include "pipeline/median_smooth.hpp"
-#include "pipeline/model.hpp"
+#include "base/frame_memory.hpp"
+#include "io/model.hpp"
+#include "pipeline/paper/cutting.hpp"
+#include "pipeline/paper/flat_regions.hpp"
+#include "pipeline/paper/median_smooth.hpp"
+#include "pipeline/paper/vertices.hpp"
 #include "pipeline/reconstruct.hpp"
-#include "pipeline/vertices.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan {

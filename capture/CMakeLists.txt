@@ -1,18 +1,9 @@
-# Frame sources: replay (the file-backed fake camera) and the watch folder. Live cameras live in
-# camera/ (target shadescan_camera), built when that folder has its CMakeLists.txt.
-add_library(shadescan_capture
-  source.cpp
-  owned_fd.cpp
-  content_key.cpp
-  directories.cpp
-  replay_source.cpp
-  watch_source.cpp
-)
-target_include_directories(shadescan_capture PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(shadescan_capture
-  PUBLIC shadescan_pipeline ${OpenCV_LIBS}
-  PRIVATE shadescan_warnings)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/CMakeLists.txt)
-  add_subdirectory(camera)
-endif()
+# capture: frame sources. Replay (the file-backed fake camera) and the watch folder here; live
+# cameras in camera/ (shadescan_camera). Decodes through io's images, never links the pipeline.
+shadescan_library(shadescan_capture
+  HEADERS frame.hpp source.hpp latest_slot.hpp camera_options.hpp content_key.hpp
+          replay_source.hpp watch_source.hpp
+  SOURCES source.cpp content_key.cpp replay_source.cpp watch_source.cpp
+  PUBLIC shadescan_base opencv_core
+  PRIVATE shadescan_images opencv_videoio)
+add_subdirectory(camera)

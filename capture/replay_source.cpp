@@ -1,16 +1,20 @@
-#include "replay_source.hpp"
+#include "capture/replay_source.hpp"
 
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <cstring>
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
 
-#include "pipeline/image_io.hpp"
+#include "base/files.hpp"
+#include "base/text.hpp"
+#include "capture/latest_slot.hpp"
+#include "io/image_decode.hpp"
 
 namespace shadescan {
 namespace {
@@ -36,95 +40,75 @@ std::vector<fs::path> replay_images(const fs::path& dir) {
   return files;
 }
 
-class ReplaySource final : public Source {
+// One frame as the replay's "sensor" delivers it: the file's bytes, undecoded, so that a frame
+// superseded in the slot costs no decoding; a video frame comes decoded (a video decoder must
+// decode every frame anyway: later frames are predicted from earlier ones).
+struct RecordedFrame {
+  std::string origin;
+  std::vector<unsigned char> bytes;
+  cv::Mat decoded;
+  std::optional<Error> failure;
+};
+
+// The input, frame after frame and pass after pass, on whichever thread plays it.
+class Recording {
  public:
-  explicit ReplaySource(const ReplayOptions& options) : options_(options) {
+  explicit Recording(const ReplayOptions& options) : options_(options) {
     std::error_code ec;
     const fs::file_status st = fs::status(options_.path, ec);
     if (ec) bad_path(options_.path, ec.message());
     if (fs::is_directory(st)) {
       files_ = replay_images(options_.path);
     } else {
-      open_video();
+      video_.open(options_.path.string());
       if (!video_.isOpened()) bad_path(options_.path, "OpenCV cannot open it as a video");
     }
-    if (options_.fps > 0)
-      period_ = std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double>(1.0 / options_.fps));
   }
 
-  std::optional<Frame> next(std::chrono::milliseconds timeout) override {
-    if (status_.state == SourceState::finished) return std::nullopt;
-    // A camera delivers on its own clock: the next frame is due one period after the last.
-    const Clock::time_point due = last_ + period_;
-    const Clock::time_point now = Clock::now();
-    if (started_ && due > now) {
-      const auto wait = std::min<Clock::duration>(due - now, timeout);
-      std::this_thread::sleep_for(wait);
-      if (Clock::now() < due) return std::nullopt;
-    }
-    std::optional<Frame> frame = files_.empty() ? next_video_frame() : next_image();
-    if (!frame) return std::nullopt;
-    started_ = true;
-    last_ = Clock::now();
-    frame->captured_at = std::chrono::system_clock::now();
-    frame->sequence = sequence_++;
-    status_.state = SourceState::streaming;
-    return frame;
+  // The next frame, or nothing when the last pass is over (`error` then says why, if it ended
+  // early).
+  std::optional<RecordedFrame> next(std::string& error) {
+    return files_.empty() ? next_video_frame(error) : next_file();
   }
-
-  SourceStatus status() const override { return status_; }
-  bool live() const override { return options_.live; }
 
  private:
-  // Starts the next pass over the input, or finishes the replay after the last.
+  // Starts the next pass over the input, or ends the replay after the last.
   bool next_pass() {
     ++pass_;
-    if (options_.loop != 0 && pass_ >= options_.loop) {
-      status_.state = SourceState::finished;
-      return false;
-    }
-    return true;
+    return options_.loop == 0 || pass_ < options_.loop;
   }
 
-  std::optional<Frame> next_image() {
+  std::optional<RecordedFrame> next_file() {
     if (index_ == files_.size()) {
       if (!next_pass()) return std::nullopt;
       index_ = 0;
     }
     const fs::path& path = files_[index_++];
-    Frame frame;
+    RecordedFrame frame;
     frame.origin = path.filename().string();
     try {
-      frame.bgr = load_image(path, options_.max_pixels);
+      frame.bytes = read_regular_file(path);
     } catch (const Error& e) {
       frame.failure = e;
-      status_.last_error = e.what();
     }
     return frame;
   }
 
-  void open_video() {
-    video_.release();
-    video_.open(options_.path.string());
-  }
-
-  std::optional<Frame> next_video_frame() {
-    Frame frame;
+  std::optional<RecordedFrame> next_video_frame(std::string& error) {
+    RecordedFrame frame;
     frame.origin = options_.path.filename().string();
     cv::Mat picture;
     if (!video_.read(picture) || picture.empty()) {
       if (pass_frames_ == 0) {  // a pass that yields nothing would loop forever
-        status_.last_error = "the video has no frames";
-        status_.state = SourceState::finished;
+        error = "the video has no frames";
         return std::nullopt;
       }
       if (!next_pass()) return std::nullopt;
       pass_frames_ = 0;
-      open_video();  // seeking to frame 0 is unreliable across container formats
+      video_.release();
+      video_.open(options_.path.string());  // seeking to frame 0 is unreliable across containers
       if (!video_.read(picture) || picture.empty()) {
-        status_.last_error = "cannot reopen the video";
-        status_.state = SourceState::finished;
+        error = "cannot reopen the video";
         return std::nullopt;
       }
     }
@@ -134,7 +118,7 @@ class ReplaySource final : public Source {
     } else if (picture.type() != CV_8UC3) {
       frame.failure = Error(ErrorKind::bad_input, "video frame is not 8-bit BGR");
     } else {
-      frame.bgr = picture;
+      frame.decoded = picture;
     }
     return frame;
   }
@@ -145,26 +129,165 @@ class ReplaySource final : public Source {
   std::size_t index_ = 0;
   int pass_ = 0;
   std::uint64_t pass_frames_ = 0;
-  std::uint64_t sequence_ = 0;
-  Clock::duration period_{0};
+};
+
+Clock::duration period_of(double fps) {
+  if (fps <= 0) return Clock::duration::zero();
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+}
+
+// A recorded frame decoded into what the daemon takes, on the thread that takes it.
+Frame decoded(RecordedFrame recorded, std::int64_t max_pixels) {
+  Frame frame;
+  frame.origin = std::move(recorded.origin);
+  frame.failure = std::move(recorded.failure);
+  frame.bgr = recorded.decoded;
+  if (!frame.failure && frame.bgr.empty()) {
+    try {
+      frame.bgr = decode_image(recorded.bytes, max_pixels);
+    } catch (const Error& e) {
+      frame.failure = e;
+    }
+  }
+  return frame;
+}
+
+// Played at the pace the daemon asks: every frame is delivered, none is lost.
+class PacedReplay final : public Source {
+ public:
+  explicit PacedReplay(const ReplayOptions& options)
+      : recording_(options), max_pixels_(options.max_pixels), period_(period_of(options.fps)) {}
+
+  std::optional<Frame> next(std::chrono::milliseconds timeout) override {
+    if (status_.state == SourceState::finished) return std::nullopt;
+    // A camera delivers on its own clock: the next frame is due one period after the last.
+    const Clock::time_point due = last_ + period_;
+    const Clock::time_point now = Clock::now();
+    if (started_ && due > now) {
+      std::this_thread::sleep_for(std::min<Clock::duration>(due - now, timeout));
+      if (Clock::now() < due) return std::nullopt;
+    }
+    std::optional<RecordedFrame> recorded = recording_.next(status_.last_error);
+    if (!recorded) {
+      status_.state = SourceState::finished;
+      return std::nullopt;
+    }
+    Frame frame = decoded(std::move(*recorded), max_pixels_);
+    if (frame.failure) status_.last_error = frame.failure->what();
+    started_ = true;
+    last_ = Clock::now();
+    frame.captured_at = std::chrono::system_clock::now();
+    frame.sequence = status_.captured++;
+    status_.state = SourceState::streaming;
+    return frame;
+  }
+
+  SourceStatus status() const override { return status_; }
+  bool live() const override { return false; }
+
+ private:
+  Recording recording_;
+  std::int64_t max_pixels_;
+  Clock::duration period_;
   Clock::time_point last_{};
   bool started_ = false;
   SourceStatus status_;
+};
+
+// Played like a camera: a thread of its own delivers frames on the replay's clock into a
+// one-frame slot, whether or not the daemon keeps up; the daemon gets the newest, and frames it
+// never took are counted as superseded without having been decoded.
+class LiveReplay final : public Source {
+ public:
+  explicit LiveReplay(const ReplayOptions& options)
+      : recording_(options), max_pixels_(options.max_pixels), period_(period_of(options.fps)) {
+    player_ = std::thread([this] { play(); });
+  }
+
+  ~LiveReplay() override {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    stopped_.notify_all();
+    slot_.close();
+    player_.join();
+  }
+
+  std::optional<Frame> next(std::chrono::milliseconds timeout) override {
+    const bool ended = played_out_;  // read first: every put happened before it was set
+    std::optional<RecordedFrame> recorded = slot_.take_until(Clock::now() + timeout);
+    if (!recorded) {
+      if (ended) set_state(SourceState::finished);
+      return std::nullopt;
+    }
+    Frame frame = decoded(std::move(*recorded), max_pixels_);
+    std::lock_guard lock(mutex_);
+    if (frame.failure) status_.last_error = frame.failure->what();
+    frame.captured_at = std::chrono::system_clock::now();
+    frame.sequence = delivered_++;
+    return frame;
+  }
+
+  SourceStatus status() const override {
+    std::lock_guard lock(mutex_);
+    return status_;
+  }
+
+ private:
+  void set_state(SourceState state) {
+    std::lock_guard lock(mutex_);
+    status_.state = state;
+  }
+
+  void play() {
+    std::string error;
+    for (Clock::time_point due = Clock::now();; due += period_) {
+      {
+        std::unique_lock lock(mutex_);
+        if (stopped_.wait_until(lock, due, [&] { return stop_; })) return;
+      }
+      std::optional<RecordedFrame> frame = recording_.next(error);
+      if (!frame) break;
+      const bool replaced = slot_.put(std::move(*frame));
+      std::lock_guard lock(mutex_);
+      ++status_.captured;
+      if (replaced) ++status_.dropped.superseded;
+      status_.state = SourceState::streaming;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      if (!error.empty()) status_.last_error = error;
+    }
+    played_out_ = true;
+    slot_.close();  // a waiting next() returns now; what is still in the slot is still taken
+  }
+
+  Recording recording_;  // only the player thread touches it
+  std::int64_t max_pixels_;
+  Clock::duration period_;
+  LatestSlot<RecordedFrame> slot_;
+  mutable std::mutex mutex_;
+  std::condition_variable stopped_;
+  bool stop_ = false;
+  std::atomic<bool> played_out_{false};
+  std::uint64_t delivered_ = 0;
+  SourceStatus status_;
+  std::thread player_;  // last: starts after everything it uses exists
 };
 
 }  // namespace
 
 bool is_replay_image(const std::filesystem::path& path) {
   static constexpr std::array<const char*, 11> extensions = {
-      ".png", ".jpg", ".jpeg", ".bmp", ".pnm", ".ppm", ".pgm", ".pbm", ".tif", ".tiff", ".webp"};
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      "png", "jpg", "jpeg", "bmp", "pnm", "ppm", "pgm", "pbm", "tif", "tiff", "webp"};
+  const std::string ext = lowercase_extension(path);
   return std::find(extensions.begin(), extensions.end(), ext) != extensions.end();
 }
 
 std::unique_ptr<Source> make_replay_source(const ReplayOptions& options) {
-  return std::make_unique<ReplaySource>(options);
+  if (options.live) return std::make_unique<LiveReplay>(options);
+  return std::make_unique<PacedReplay>(options);
 }
 
 }  // namespace shadescan

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "source.hpp"
+#include "capture/source.hpp"
 
 namespace shadescan {
 

@@ -1,4 +1,4 @@
-#include "source.hpp"
+#include "capture/source.hpp"
 
 namespace shadescan {
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "frame.hpp"
+#include "capture/frame.hpp"
 
 namespace shadescan {
 
@@ -20,11 +20,25 @@ enum class SourceState {
 
 const char* to_string(SourceState state) noexcept;
 
+// Frames a source lost, by reason. Sources are the one place drops are counted: a live source
+// keeps only the newest frame for the daemon, so a slow pipeline or max_fps shows up here too.
+struct DropCounts {
+  std::uint64_t superseded = 0;  // a newer frame came before this one was taken (never decoded)
+  std::uint64_t damaged = 0;     // refused by the frame checks or did not decode
+  std::uint64_t total() const { return superseded + damaged; }
+  DropCounts& operator+=(const DropCounts& other) {
+    superseded += other.superseded;
+    damaged += other.damaged;
+    return *this;
+  }
+};
+
 struct SourceStatus {
   SourceState state = SourceState::opening;
   std::string last_error;        // empty when none
+  std::uint64_t captured = 0;    // frames the source produced, those it dropped included
   std::uint64_t reconnects = 0;  // successful reopen after a loss
-  std::uint64_t dropped = 0;     // frames the source itself skipped or refused (stale, corrupt)
+  DropCounts dropped;
 };
 
 // What became of a frame, told back to its source so that file-backed inputs can be retired.
@@ -42,15 +56,18 @@ class Source {
   virtual std::optional<Frame> next(std::chrono::milliseconds timeout) = 0;
   virtual SourceStatus status() const = 0;
 
-  // Called from the daemon's pipeline thread just before the pipeline runs on the frame, so that
-  // a file-backed source can count the runs that died while working on an input.
+  // Called just before the pipeline runs on the frame, so that a file-backed source can count
+  // the runs that died while working on an input.
   virtual void begin_processing(const Frame& /*frame*/) {}
-  // Called once per frame handed out, from the daemon's pipeline thread (which is not the thread
-  // calling next()). Live sources have nothing to retire.
+  // Called once per frame handed out. Live sources have nothing to retire.
   virtual void acknowledge(const Frame& /*frame*/, FrameOutcome /*outcome*/) {}
-  // A live source outruns the pipeline and loses frames (the newest wins); a file-backed source
-  // is throttled instead, so that every input is processed.
+  // A live source outruns the pipeline and loses frames (the newest wins, in the source's one
+  // slot); a file-backed source is only read when the daemon wants a frame, so that every input
+  // is processed.
   virtual bool live() const { return true; }
+  // Whether a frame that failed is an input to quarantine (failed/<name> with its record) rather
+  // than a record in out/: true for inputs someone handed in, false for captures.
+  virtual bool quarantines_failures() const { return false; }
 };
 
 }  // namespace shadescan

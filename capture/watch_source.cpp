@@ -1,4 +1,4 @@
-#include "watch_source.hpp"
+#include "capture/watch_source.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -18,10 +18,11 @@
 #include <system_error>
 #include <vector>
 
-#include "content_key.hpp"
-#include "directories.hpp"
-#include "owned_fd.hpp"
-#include "pipeline/image_io.hpp"
+#include "base/files.hpp"
+#include "base/owned_fd.hpp"
+#include "base/text.hpp"
+#include "capture/content_key.hpp"
+#include "io/image_decode.hpp"
 
 namespace shadescan {
 namespace {
@@ -30,11 +31,9 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 // Larger inputs are refused unread, as load_image does: no camera frame comes near it.
-constexpr off_t max_input_bytes = off_t{1} << 30;
+constexpr std::int64_t max_input_bytes = std::int64_t{1} << 30;
 // A claim that lost a race (a same-named input still in processing/) is retried by this rescan.
 constexpr auto rescan_period = std::chrono::seconds(5);
-
-std::string errno_text(int err) { return std::strerror(err); }
 
 // Names straight from readdir/inotify: one path component, never '/', never "." or "..".
 std::vector<std::string> list_names(const fs::path& dir) {
@@ -120,6 +119,7 @@ class WatchSource final : public Source {
   }
 
   bool live() const override { return false; }
+  bool quarantines_failures() const override { return true; }
 
   void acknowledge(const Frame& frame, FrameOutcome outcome) override {
     const fs::path claimed = options_.processing / frame.origin;
@@ -221,10 +221,13 @@ class WatchSource final : public Source {
     const fs::path path = options_.processing / name;
     Frame frame;
     frame.origin = name;
-    frame.sequence = sequence_++;
     frame.captured_at = std::chrono::system_clock::now();
     struct stat st {};
     if (::lstat(path.c_str(), &st) != 0) return std::nullopt;  // retired behind our back
+    {
+      const std::lock_guard lock(mutex_);
+      frame.sequence = status_.captured++;
+    }
     // The modification time survives the claim and every restart: with the content key it makes
     // the same input get the same ID however often it is published.
     frame.captured_at = std::chrono::system_clock::time_point(
@@ -237,43 +240,17 @@ class WatchSource final : public Source {
       return frame;
     }
     std::vector<unsigned char> bytes;
-    if (std::optional<Error> e = read_input(path, st, bytes)) {
-      frame.failure = std::move(e);
-    } else {
-      try {
-        frame.bgr = decode_image(bytes, options_.max_pixels);
-      } catch (const Error& e) {
-        frame.failure = e;
-      } catch (const std::exception& e) {
-        frame.failure = Error(ErrorKind::bad_input, e.what());
-      }
+    try {
+      // Symlinks are never followed and fifos or devices never opened: only a regular file.
+      bytes = read_regular_file(path, {.max_bytes = max_input_bytes, .follow_symlinks = false});
+      frame.bgr = decode_image(bytes, options_.max_pixels);
+    } catch (const Error& e) {
+      frame.failure = e;
+    } catch (const std::exception& e) {
+      frame.failure = Error(ErrorKind::bad_input, e.what());
     }
     frame.content_key = content_key(name, bytes);
     return frame;
-  }
-
-  // Symlinks are never followed and fifos or devices never opened: only a regular file is read.
-  static std::optional<Error> read_input(const fs::path& path, const struct stat& st,
-                                         std::vector<unsigned char>& bytes) {
-    if (!S_ISREG(st.st_mode))
-      return Error(ErrorKind::bad_input,
-                   S_ISLNK(st.st_mode) ? "a symbolic link, not followed" : "not a regular file");
-    if (st.st_size > max_input_bytes)
-      return Error(ErrorKind::bad_input,
-                   "file of " + std::to_string(st.st_size) + " bytes is over the limit");
-    const OwnedFd fd(::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC));
-    if (!fd) return Error(ErrorKind::bad_input, "cannot open: " + errno_text(errno));
-    bytes.resize(static_cast<std::size_t>(st.st_size));
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::read(fd.get(), bytes.data() + done, bytes.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) return Error(ErrorKind::bad_input, "cannot read: " + errno_text(errno));
-      if (n == 0) break;
-      done += static_cast<std::size_t>(n);
-    }
-    bytes.resize(done);
-    return std::nullopt;
   }
 
   WatchOptions options_;
@@ -282,7 +259,6 @@ class WatchSource final : public Source {
   std::deque<std::string> pending_;
   std::set<std::string> pending_names_;
   Clock::time_point last_scan_{};
-  std::uint64_t sequence_ = 0;
   mutable std::mutex mutex_;  // status_ is read from the daemon's thread
   SourceStatus status_;
 };

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string_view>
 
-#include "source.hpp"
+#include "capture/source.hpp"
 
 namespace shadescan {
 

@@ -6,14 +6,15 @@
 #include <system_error>
 #include <vector>
 
+#include "base/error.hpp"
+#include "base/text.hpp"
 #include "commands.hpp"
 #include "eval/chart.hpp"
 #include "eval/report.hpp"
 #include "eval/runner.hpp"
-#include "pipeline/error.hpp"
-#include "pipeline/model.hpp"
+#include "io/model.hpp"
+#include "io/png_file.hpp"
 #include "pipeline/modes.hpp"
-#include "render/png_file.hpp"
 #include "render/render.hpp"
 #include "size_option.hpp"
 #include "synth/scene.hpp"
@@ -64,9 +65,8 @@ void run(const EvalArgs& args) {
                             const Reconstruction& r) {
       const Model model = build_model(r);
       for (std::size_t i = 0; i < views.size(); ++i) {
-        render::write_png(
-            out / "renders" / (scene.name + "-" + mode + "-" + args.views[i] + ".png"),
-            render::render_model(model, views[i]));
+        write_png(out / "renders" / (scene.name + "-" + mode + "-" + args.views[i] + ".png"),
+                  render::render_model(model, views[i]));
       }
     };
   }
@@ -75,7 +75,7 @@ void run(const EvalArgs& args) {
   const std::string table = eval::markdown_table(rows);
   eval::write_text_file(out / "eval.md", table);
   eval::write_text_file(out / "eval.csv", eval::csv_table(rows));
-  render::write_png(out / "eval-chart.png", eval::bar_chart(rows));
+  write_png(out / "eval-chart.png", eval::bar_chart(rows));
   std::cout << "NRMSE (correlation) of vertex depths against the true depth, after a "
                "least-squares affine fit:\n\n"
             << table;
@@ -91,10 +91,8 @@ void add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   auto* cmd = app.add_subcommand(
       "eval", "run every mode on every ground-truth scene and score it against the true depth");
-  std::string scene_list;
-  for (const auto& s : synth::scene_names()) scene_list += (scene_list.empty() ? "" : ", ") + s;
-  std::string mode_list;
-  for (const auto& m : modes()) mode_list += (mode_list.empty() ? "" : ", ") + m.name;
+  const std::string scene_list = join(synth::scene_names());
+  const std::string mode_list = join(mode_names());
   cmd->add_option("--out", args->out, "directory for eval.md, eval.csv, eval-chart.png, renders/")
       ->capture_default_str();
   cmd->add_option("--scenes", args->scenes,

@@ -3,8 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "base/error.hpp"
 #include "commands.hpp"
-#include "pipeline/error.hpp"
 
 namespace {
 
@@ -23,6 +23,8 @@ int exit_code(shadescan::ErrorKind kind) {
       return 5;
     case shadescan::ErrorKind::device:
       return 6;
+    case shadescan::ErrorKind::internal:
+      return 1;
   }
   return 1;
 }

@@ -10,10 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "base/error.hpp"
+#include "base/files.hpp"
 #include "commands.hpp"
-#include "pipeline/error.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/model_io.hpp"
+#include "io/image_decode.hpp"
+#include "io/model_files.hpp"
 #include "pipeline/modes.hpp"
 #include "pipeline/reconstruct.hpp"
 
@@ -45,30 +46,6 @@ Params params_from(const ReconstructArgs& args) {
   return params;
 }
 
-// Writes beside OUT in a staging directory and renames into place, so that a failure (or a
-// reader looking at OUT meanwhile) never sees a partial model.
-class StagingDir {
- public:
-  explicit StagingDir(const fs::path& parent) {
-    std::string pattern = (parent / ".shadescan-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw Error(ErrorKind::io, "cannot create a staging directory in '" + parent.string() +
-                                     "': " + std::generic_category().message(errno));
-    }
-    path_ = pattern;
-  }
-  ~StagingDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  StagingDir(const StagingDir&) = delete;
-  StagingDir& operator=(const StagingDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 std::vector<fs::path> publish(const Model& model, const fs::path& out, const cv::Mat& texture) {
   const std::string format = format_of(out);
   fs::path parent = out.parent_path();
@@ -78,14 +55,15 @@ std::vector<fs::path> publish(const Model& model, const fs::path& out, const cv:
   if (ec) {
     throw Error(ErrorKind::io, "cannot create '" + parent.string() + "': " + ec.message());
   }
-  StagingDir staging(parent);
+  // Written beside OUT in a staging directory and renamed into place, so that a failure (or a
+  // reader looking at OUT meanwhile) never sees a partial model.
+  const TempDirectory staging(parent);
   const auto written = write_model(model, staging.path(), out.stem().string(), format, texture);
   std::vector<fs::path> placed;
   // The model file goes last, so that its appearance means the .mtl and texture are there.
   for (auto it = written.rbegin(); it != written.rend(); ++it) {
     const fs::path target = parent / it->filename();
-    fs::rename(*it, target, ec);
-    if (ec) throw Error(ErrorKind::io, "cannot write '" + target.string() + "': " + ec.message());
+    commit_file(*it, target);
     placed.insert(placed.begin(), target);
   }
   return placed;

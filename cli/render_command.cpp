@@ -2,10 +2,10 @@
 #include <memory>
 #include <string>
 
+#include "base/error.hpp"
 #include "commands.hpp"
-#include "pipeline/error.hpp"
-#include "pipeline/model_io.hpp"
-#include "render/png_file.hpp"
+#include "io/model_files.hpp"
+#include "io/png_file.hpp"
 #include "render/render.hpp"
 #include "size_option.hpp"
 
@@ -24,7 +24,7 @@ void run(const RenderArgs& args) {
   const render::View view = render::parse_view(args.view);
   const cv::Size size = parse_size(args.size, "--size");
   const Model model = read_model(args.model);
-  render::write_png(args.output, render::render_model(model, view, size));
+  write_png(args.output, render::render_model(model, view, size));
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan::cli {
 

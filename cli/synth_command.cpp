@@ -4,8 +4,9 @@
 #include <memory>
 #include <string>
 
+#include "base/error.hpp"
+#include "base/text.hpp"
 #include "commands.hpp"
-#include "pipeline/error.hpp"
 #include "synth/scene.hpp"
 #include "synth/scene_files.hpp"
 
@@ -65,9 +66,7 @@ void add_synth_command(CLI::App& app) {
       "synth",
       "Render a ground-truth Lambertian scene (orthographic, light at the camera, white backdrop)\n"
       "with its true depth and mask. Depth is in px above the backdrop, 0 on the backdrop.");
-  std::string names;
-  for (const std::string& name : synth::scene_names()) names += (names.empty() ? "" : ", ") + name;
-  cmd->add_option("SCENE", args->scene, "scene: " + names);
+  cmd->add_option("SCENE", args->scene, "scene: " + join(synth::scene_names()));
   cmd->add_option("-o,--output", args->image, "picture, 8-bit BGR (.png)");
   cmd->add_option("--depth", args->depth,
                   "true depth: .tiff = 32-bit float TIFF (exact, px); .exr = 32-bit float "

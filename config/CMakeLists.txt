@@ -1,6 +1,7 @@
-# The daemon's configuration file: toml++ into validated structs.
-add_library(shadescan_config config.cpp)
-target_include_directories(shadescan_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(shadescan_config
-  PUBLIC shadescan_pipeline
-  PRIVATE tomlplusplus::tomlplusplus shadescan_warnings)
+# The daemon's configuration file: toml++ into validated structs (the pipeline's Params, the
+# sources' options, the output formats the model writers know).
+shadescan_library(shadescan_config
+  HEADERS config.hpp
+  SOURCES config.cpp
+  PUBLIC shadescan_capture shadescan_pipeline shadescan_base
+  PRIVATE shadescan_models tomlplusplus::tomlplusplus)

@@ -1,6 +1,7 @@
 // Every key is read through one table of known names, so that a typo is an error naming the key
 // instead of a silently ignored line: a kiosk daemon is configured once and then forgotten.
-#include "config.hpp"
+#include "config/config.hpp"
+#include "base/text.hpp"
 
 #include <toml++/toml.h>
 #include <algorithm>
@@ -13,8 +14,8 @@
 #include <set>
 #include <sstream>
 
-#include "pipeline/error.hpp"
-#include "pipeline/model_io.hpp"
+#include "base/error.hpp"
+#include "io/model_files.hpp"
 #include "pipeline/modes.hpp"
 
 namespace shadescan {
@@ -207,10 +208,8 @@ void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
     const auto& known = model_formats();
     for (const toml::node& item : *list) {
       const auto* s = item.as_string();
-      std::string known_list;
-      for (const std::string& k : known) known_list += (known_list.empty() ? "" : ", ") + k;
       if (!s || std::find(known.begin(), known.end(), s->get()) == known.end())
-        r.fail(&item, p + "formats", "each must be one of " + known_list);
+        r.fail(&item, p + "formats", "each must be one of " + join(known));
       if (std::find(o.formats.begin(), o.formats.end(), s->get()) != o.formats.end())
         r.fail(&item, p + "formats", "\"" + s->get() + "\" is listed twice");
       o.formats.push_back(s->get());

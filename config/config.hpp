@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "capture/camera/camera_sources.hpp"
+#include "capture/camera_options.hpp"
 #include "pipeline/params.hpp"
 
 namespace shadescan {
@@ -57,10 +57,6 @@ Config parse_config(std::string_view text, std::string_view origin);
 
 // The watch inbox after defaulting: source.inbox, or <spool>/inbox when it is not set.
 std::filesystem::path inbox_path(const Config& config);
-
-}  // namespace shadescan
-
-namespace shadescan {
 
 // Whether two source tables describe the same source, so that a reload that changes only the
 // pipeline or output keeps the source (and its camera) open.

@@ -1,24 +1,12 @@
 # shadescand: the daemon. Everything but main() is in the library, so tests link the same code.
-add_library(shadescan_daemon
-  args.cpp
-  atomic_file.cpp
-  capture_thread.cpp
-  frame_id.cpp
-  frame_queue.cpp
-  log.cpp
-  loop.cpp
-  make_source.cpp
-  notify.cpp
-  process_frame.cpp
-  record.cpp
-  signals.cpp
-  spool.cpp
-  status.cpp
-)
-target_include_directories(shadescan_daemon PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(shadescan_daemon
-  PUBLIC shadescan_config shadescan_capture shadescan_pipeline nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 PkgConfig::SYSTEMD shadescan_warnings)
+shadescan_library(shadescan_daemon
+  HEADERS args.hpp frame_id.hpp frame_result.hpp log.hpp loop.hpp make_source.hpp notify.hpp
+          record.hpp signals.hpp spool.hpp status.hpp
+  SOURCES args.cpp frame_id.cpp frame_result.cpp log.cpp loop.cpp make_source.cpp notify.cpp
+          record.cpp signals.cpp spool.cpp status.cpp
+  PUBLIC shadescan_config shadescan_capture shadescan_models shadescan_pipeline shadescan_base
+         nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11 PkgConfig::SYSTEMD)
 # OFF builds the daemon without live cameras (kind = "v4l2"/"libcamera" is then a config error).
 option(SHADESCAN_DAEMON_CAMERA "link capture/camera into shadescand when it exists" ON)
 if(TARGET shadescan_camera AND SHADESCAN_DAEMON_CAMERA)

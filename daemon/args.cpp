@@ -1,4 +1,4 @@
-#include "args.hpp"
+#include "daemon/args.hpp"
 
 #include <CLI/CLI.hpp>
 

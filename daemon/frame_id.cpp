@@ -1,4 +1,4 @@
-#include "frame_id.hpp"
+#include "daemon/frame_id.hpp"
 
 #include <cstdio>
 #include <ctime>

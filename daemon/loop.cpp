@@ -1,16 +1,15 @@
-#include "loop.hpp"
+#include "daemon/loop.hpp"
 
 #include <csignal>
 #include <optional>
 
-#include "capture_thread.hpp"
-#include "frame_id.hpp"
-#include "log.hpp"
-#include "make_source.hpp"
-#include "notify.hpp"
-#include "pipeline/error.hpp"
-#include "process_frame.hpp"
-#include "status.hpp"
+#include "base/error.hpp"
+#include "daemon/frame_id.hpp"
+#include "daemon/frame_result.hpp"
+#include "daemon/log.hpp"
+#include "daemon/make_source.hpp"
+#include "daemon/notify.hpp"
+#include "daemon/status.hpp"
 
 namespace shadescan {
 namespace {
@@ -25,9 +24,20 @@ constexpr milliseconds tick{100};  // longest wait before signals are looked at 
 // A frame whose result is computed but not yet in the spool (the disk may be full).
 struct Pending {
   Frame frame;
-  std::string id;
   FrameResult result;
   Clock::time_point next_try{};
+};
+
+// The counters of the sources a reload replaced, so that status.json counts from the start.
+struct RetiredSources {
+  std::uint64_t captured = 0;
+  std::uint64_t reconnects = 0;
+  DropCounts dropped;
+  void retire(const SourceStatus& s) {
+    captured += s.captured;
+    reconnects += s.reconnects;
+    dropped += s.dropped;
+  }
 };
 
 class Loop {
@@ -37,8 +47,7 @@ class Loop {
   }
 
   int run() {
-    capture_ = std::make_unique<CaptureThread>(std::move(d_.source));
-    status_.state = "running";
+    status_.state = DaemonState::running;
     log(LogLevel::notice,
         "shadescand: " + status_.source_kind + " source, spool " + d_.spool->root().string());
     notifier_.ready();
@@ -47,7 +56,6 @@ class Loop {
     while (!stopping_) {
       handle_signals(milliseconds(0));
       if (stopping_) break;
-      if (const std::string e = capture_->fatal_error(); !e.empty()) return fatal("source: " + e);
       report(false);
       notifier_.watchdog_tick();
       if (pending_) {
@@ -58,35 +66,35 @@ class Loop {
         }
         continue;
       }
-      if (capture_->drained()) {
+      if (d_.source->status().state == SourceState::finished) {
         finished = true;
         break;
       }
-      const bool live = capture_->source().live();
-      const Clock::time_point now = Clock::now();
-      if (!live && now < next_allowed_) {  // max_fps throttles a file-backed source
+      // max_fps: the next frame is taken no earlier than this. A live source meanwhile keeps
+      // only its newest frame, counting the others as superseded; a file-backed one waits.
+      if (const Clock::time_point now = Clock::now(); now < next_allowed_) {
         handle_signals(std::min(
             tick, std::chrono::duration_cast<milliseconds>(next_allowed_ - now) + milliseconds(1)));
         continue;
       }
-      std::optional<Frame> frame = capture_->pop(tick);
-      if (!frame) continue;
-      if (live && Clock::now() < next_allowed_) {  // and thins out a live one
-        ++throttled_;
-        continue;
+      std::optional<Frame> frame;
+      try {
+        frame = d_.source->next(tick);
+      } catch (const std::exception& e) {
+        return fatal(std::string("source: ") + e.what());
       }
+      if (!frame) continue;
       if (d_.config.source.max_fps > 0)
         next_allowed_ =
             Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(1.0 / d_.config.source.max_fps));
       process(std::move(*frame));
     }
-    status_.state = "stopping";
+    status_.state = DaemonState::stopping;
     notifier_.stopping();
     report(true);
-    if (pending_) capture_->source().acknowledge(pending_->frame, FrameOutcome::released);
-    capture_->stop();
-    status_.state = "stopped";
+    if (pending_) d_.source->acknowledge(pending_->frame, FrameOutcome::released);
+    status_.state = DaemonState::stopped;
     report(true);
     log(LogLevel::notice, finished ? "shadescand: replay finished" : "shadescand: stopped");
     return 0;
@@ -95,10 +103,9 @@ class Loop {
  private:
   int fatal(const std::string& why) {
     log(LogLevel::error, "shadescand: " + why);
-    status_.state = "failed";
+    status_.state = DaemonState::failed;
     status_.last_error = why;
     report(true);
-    capture_->stop();
     return 1;
   }
 
@@ -156,18 +163,16 @@ class Loop {
       }
     }
     // The old source must let go of its inputs before the new one scans for them.
-    if (pending_) capture_->source().acknowledge(pending_->frame, FrameOutcome::released);
+    if (pending_) d_.source->acknowledge(pending_->frame, FrameOutcome::released);
     pending_.reset();
-    capture_->stop();
-    captured_base_ += capture_->captured();
-    dropped_base_ += capture_->dropped() + capture_->source().status().dropped;
-    reconnects_base_ += capture_->source().status().reconnects;
+    retired_.retire(d_.source->status());
+    d_.source.reset();
     try {
-      capture_ = std::make_unique<CaptureThread>(make_source(next, spool ? *spool : *d_.spool));
+      d_.source = make_source(next, spool ? *spool : *d_.spool);
     } catch (const Error& e) {
       log(LogLevel::error,
           std::string("reload: ") + e.what() + "; keeping the running configuration");
-      capture_ = std::make_unique<CaptureThread>(make_source(d_.config, *d_.spool));
+      d_.source = make_source(d_.config, *d_.spool);
       return false;
     }
     if (spool) d_.spool = std::move(spool);
@@ -175,53 +180,50 @@ class Loop {
   }
 
   void process(Frame frame) {
-    capture_->source().begin_processing(frame);
-    Pending p;
-    p.id = frame_id(frame);
-    p.result = process_frame(frame, d_.config.pipeline, p.id);
-    p.frame = std::move(frame);
-    pending_ = std::move(p);
+    d_.source->begin_processing(frame);
+    const std::string id = frame_id(frame);
+    pending_ = Pending{.frame = {}, .result = process_frame(frame, d_.config.pipeline, id)};
+    pending_->frame = std::move(frame);
     deliver();
   }
 
   // Puts the pending result into the spool, or keeps it for a retry when the spool refuses.
   void deliver() {
     Pending& p = *pending_;
-    const bool quarantine = !p.result.ok() && d_.config.source.kind == SourceKind::watch;
+    const FrameResult& r = p.result;
+    const bool quarantine = !r.ok() && d_.source->quarantines_failures();
     try {
       if (quarantine) {
-        d_.spool->write_failure(p.frame.origin, p.result.record);
+        d_.spool->write_failure(p.frame.origin, r);
       } else {
-        d_.spool->publish(p.id, p.result.model.get(), d_.config.output.formats, p.frame.bgr,
-                          p.result.record);
+        d_.spool->publish(r, d_.config.output.formats, p.frame.bgr);
       }
       d_.spool->retain(d_.config.output.keep);
     } catch (const Error& e) {
-      const std::string why = "cannot publish " + p.id + " (" + p.frame.origin + "): " + e.what();
-      if (status_.state != "blocked" || status_.last_error != why)
+      const std::string why = "cannot publish " + r.id + " (" + p.frame.origin + "): " + e.what();
+      if (status_.state != DaemonState::blocked || status_.last_error != why)
         log(LogLevel::error, why + "; input kept, retrying every second");
-      status_.state = "blocked";
+      status_.state = DaemonState::blocked;
       status_.last_error = why;
       p.next_try = Clock::now() + retry_period;
       report(true);
       return;
     }
-    if (status_.state == "blocked") {
+    if (status_.state == DaemonState::blocked) {
       log(LogLevel::notice, "spool writable again, publishing resumed");
-      status_.state = "running";
+      status_.state = DaemonState::running;
     }
-    if (p.result.ok()) {
+    if (r.ok()) {
       ++status_.frames_published;
-      log(LogLevel::info, "published " + p.id + " (" + p.frame.origin +
-                              "): " + p.result.record["vertices"].dump() + " vertices, " +
-                              p.result.record["faces"].dump() + " faces");
-      capture_->source().acknowledge(p.frame, FrameOutcome::published);
+      log(LogLevel::info, "published " + r.id + " (" + p.frame.origin +
+                              "): " + std::to_string(r.vertices) + " vertices, " +
+                              std::to_string(r.faces) + " faces");
+      d_.source->acknowledge(p.frame, FrameOutcome::published);
     } else {
       ++status_.frames_failed;
-      const std::string error = p.result.record["error"].get<std::string>();
-      log(LogLevel::warning, "failed " + p.id + " (" + p.frame.origin + "): " + error);
-      status_.last_error = p.frame.origin + ": " + error;
-      capture_->source().acknowledge(p.frame, FrameOutcome::failed);
+      log(LogLevel::warning, "failed " + r.id + " (" + p.frame.origin + "): " + r.error);
+      status_.last_error = p.frame.origin + ": " + r.error;
+      d_.source->acknowledge(p.frame, FrameOutcome::failed);
     }
     meter_.tick(Clock::now());
     pending_.reset();
@@ -231,12 +233,12 @@ class Loop {
     const Clock::time_point now = Clock::now();
     if (!force && now - last_report_ < report_period) return;
     last_report_ = now;
-    const SourceStatus source = capture_ ? capture_->source().status() : SourceStatus{};
+    const SourceStatus source = d_.source ? d_.source->status() : SourceStatus{};
     status_.source_state = to_string(source.state);
-    status_.frames_captured = captured_base_ + (capture_ ? capture_->captured() : 0);
-    status_.frames_dropped =
-        dropped_base_ + throttled_ + (capture_ ? capture_->dropped() : 0) + source.dropped;
-    status_.reconnects = reconnects_base_ + source.reconnects;
+    status_.frames_captured = retired_.captured + source.captured;
+    status_.frames_dropped = retired_.dropped;
+    status_.frames_dropped += source.dropped;
+    status_.reconnects = retired_.reconnects + source.reconnects;
     status_.fps = meter_.rate(now);
     if (!source.last_error.empty() && source.last_error != last_source_error_) {
       last_source_error_ = source.last_error;
@@ -256,15 +258,13 @@ class Loop {
   Daemon d_;
   SignalFd& signals_;
   Notifier notifier_;
-  std::unique_ptr<CaptureThread> capture_;
   DaemonStatus status_;
   RateMeter meter_{Clock::now()};
   std::optional<Pending> pending_;
   bool stopping_ = false;
   Clock::time_point last_report_{};
   Clock::time_point next_allowed_{};
-  std::uint64_t throttled_ = 0;  // live frames skipped for max_fps
-  std::uint64_t captured_base_ = 0, dropped_base_ = 0, reconnects_base_ = 0;  // earlier sources
+  RetiredSources retired_;
   std::string last_source_error_;
   std::string status_write_error_;
 };

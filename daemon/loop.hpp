@@ -7,8 +7,8 @@
 
 #include "capture/source.hpp"
 #include "config/config.hpp"
-#include "signals.hpp"
-#include "spool.hpp"
+#include "daemon/signals.hpp"
+#include "daemon/spool.hpp"
 
 namespace shadescan {
 

@@ -2,14 +2,14 @@
 #include <iostream>
 #include <variant>
 
-#include "args.hpp"
+#include "base/error.hpp"
+#include "base/frame_memory.hpp"
 #include "config/config.hpp"
-#include "log.hpp"
-#include "loop.hpp"
-#include "make_source.hpp"
-#include "pipeline/error.hpp"
-#include "pipeline/frame_memory.hpp"
-#include "signals.hpp"
+#include "daemon/args.hpp"
+#include "daemon/log.hpp"
+#include "daemon/loop.hpp"
+#include "daemon/make_source.hpp"
+#include "daemon/signals.hpp"
 
 namespace {
 

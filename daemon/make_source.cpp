@@ -1,8 +1,8 @@
-#include "make_source.hpp"
+#include "daemon/make_source.hpp"
 
+#include "base/error.hpp"
 #include "capture/replay_source.hpp"
 #include "capture/watch_source.hpp"
-#include "pipeline/error.hpp"
 #ifdef SHADESCAN_HAVE_CAMERA
 #include "capture/camera/camera_sources.hpp"
 #endif

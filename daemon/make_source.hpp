@@ -5,7 +5,7 @@
 
 #include "capture/source.hpp"
 #include "config/config.hpp"
-#include "spool.hpp"
+#include "daemon/spool.hpp"
 
 namespace shadescan {
 

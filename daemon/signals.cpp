@@ -1,4 +1,4 @@
-#include "signals.hpp"
+#include "daemon/signals.hpp"
 
 #include <poll.h>
 #include <sys/signalfd.h>
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan {
 

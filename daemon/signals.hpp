@@ -5,7 +5,7 @@
 #include <chrono>
 #include <optional>
 
-#include "capture/owned_fd.hpp"
+#include "base/owned_fd.hpp"
 
 namespace shadescan {
 

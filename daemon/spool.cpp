@@ -1,15 +1,14 @@
-#include "spool.hpp"
+#include "daemon/spool.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <system_error>
 
-#include "atomic_file.hpp"
-#include "capture/directories.hpp"
-#include "capture/owned_fd.hpp"
-#include "pipeline/error.hpp"
-#include "pipeline/model_io.hpp"
+#include "base/error.hpp"
+#include "base/files.hpp"
+#include "daemon/record.hpp"
+#include "io/model_files.hpp"
 
 namespace shadescan {
 namespace {
@@ -18,18 +17,6 @@ namespace fs = std::filesystem;
 
 // "<id>.<format>" and "<id>.json": IDs hold no dot, so the stem before the first dot is the ID.
 std::string id_of(const std::string& file_name) { return file_name.substr(0, file_name.find('.')); }
-
-void fsync_or_throw(const fs::path& path, bool directory) {
-  const int err = directory ? fsync_directory(path) : fsync_file(path);
-  if (err != 0)
-    throw Error(ErrorKind::io, "cannot fsync " + path.string() + ": " + std::strerror(err));
-}
-
-void rename_or_throw(const fs::path& from, const fs::path& to) {
-  if (std::rename(from.c_str(), to.c_str()) != 0)
-    throw Error(ErrorKind::io, "cannot rename " + from.string() + " to " + to.string() + ": " +
-                                   std::strerror(errno));
-}
 
 }  // namespace
 
@@ -66,9 +53,9 @@ void Spool::remove_id_files(const std::string& id, bool record_too) {
   for (const fs::path& f : files) fs::remove(f, ec);
 }
 
-void Spool::publish(const std::string& id, const Model* model,
-                    const std::vector<std::string>& formats, const cv::Mat& texture,
-                    nlohmann::json record) {
+void Spool::publish(const FrameResult& result, const std::vector<std::string>& formats,
+                    const cv::Mat& texture) {
+  const std::string& id = result.id;
   const fs::path stage = tmp() / id;
   std::error_code ec;
   fs::remove_all(stage, ec);
@@ -77,18 +64,18 @@ void Spool::publish(const std::string& id, const Model* model,
   try {
     if (!fs::create_directory(stage, ec) && ec)
       throw Error(ErrorKind::io, "cannot create " + stage.string() + ": " + ec.message());
-    if (model) {
+    if (result.model) {
       for (const std::string& format : formats) {
-        for (fs::path& f : write_model(*model, stage, id, format, texture))
+        for (fs::path& f : write_model(*result.model, stage, id, format, texture))
           staged.push_back(std::move(f));
       }
     }
+    nlohmann::json record = record_json(result);
     nlohmann::json files = nlohmann::json::array();
     for (const fs::path& f : staged) files.push_back(f.filename().string());
     record["files"] = files;
-    const fs::path staged_record = stage / (id + ".json");
-    write_file(staged_record, record.dump(2) + "\n", true);
-    for (const fs::path& f : staged) fsync_or_throw(f, false);
+    // write_model fsynced the model files; the record is staged the same way.
+    StagedFile staged_record(out() / (id + ".json"), record.dump(2) + "\n", stage);
 
     // A record left from an earlier publish of this ID must not outlive the files it names.
     if (ids_.contains(id)) {
@@ -96,10 +83,9 @@ void Spool::publish(const std::string& id, const Model* model,
       ids_.erase(id);
     }
     touched_out = true;
-    for (const fs::path& f : staged) rename_or_throw(f, out() / f.filename());
-    fsync_or_throw(out(), true);
-    rename_or_throw(staged_record, out() / (id + ".json"));
-    fsync_or_throw(out(), true);
+    for (const fs::path& f : staged) commit_file(f, out() / f.filename());
+    // Last: the record's presence means the model is complete.
+    staged_record.commit();
   } catch (const Error&) {
     if (touched_out) remove_id_files(id, true);
     fs::remove_all(stage, ec);
@@ -113,11 +99,11 @@ void Spool::publish(const std::string& id, const Model* model,
   ids_.insert(id);
 }
 
-void Spool::write_failure(const std::string& name, const nlohmann::json& record) {
+void Spool::write_failure(const std::string& name, const FrameResult& result) {
   // A name near NAME_MAX (255) has no room for ".json": shorten the record's name, not refuse it,
   // or one input would block the spool for good. The record keeps the full name in "input".
   const std::string stem = name.size() > 240 ? name.substr(0, 240) : name;
-  replace_file(tmp() / (stem + ".json"), failed() / (stem + ".json"), record.dump(2) + "\n", true);
+  write_file_atomic(failed() / (stem + ".json"), record_json(result).dump(2) + "\n", tmp());
 }
 
 void Spool::retain(int keep) {
@@ -133,7 +119,7 @@ void Spool::retain(int keep) {
 }
 
 void Spool::write_status(const nlohmann::json& status) {
-  replace_file(tmp() / "status.json", root_ / "status.json", status.dump(2) + "\n", false);
+  write_file_atomic(root_ / "status.json", status.dump(2) + "\n", tmp());
 }
 
 }  // namespace shadescan

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/model.hpp"
+#include "daemon/frame_result.hpp"
 
 namespace shadescan {
 
@@ -31,19 +31,19 @@ class Spool {
   std::filesystem::path processing() const { return root_ / "processing"; }
   std::filesystem::path done() const { return root_ / "done"; }
 
-  // Writes one file per format (none when model is null: a failure record) and then the record,
-  // with "files" added, into out/. Publishing an ID again replaces it. Throws Error(io) on any
-  // failure, leaving no file of this ID in out/ and nothing in tmp/.
-  void publish(const std::string& id, const Model* model, const std::vector<std::string>& formats,
-               const cv::Mat& texture, nlohmann::json record);
+  // Writes one file per format of result.model (none for a failed frame: a failure record) and
+  // then the record, with "files" added, into out/<result.id>.*. Publishing an ID again replaces
+  // it. Throws Error(io) on any failure, leaving no file of this ID in out/ and nothing in tmp/.
+  void publish(const FrameResult& result, const std::vector<std::string>& formats,
+               const cv::Mat& texture);
 
   // failed/<name>.json, atomically. Throws Error(io).
-  void write_failure(const std::string& name, const nlohmann::json& record);
+  void write_failure(const std::string& name, const FrameResult& result);
 
   // Removes the oldest records (then their files) beyond `keep`; 0 keeps everything.
   void retain(int keep);
 
-  // status.json, atomically (not fsynced: it is rewritten every second). Throws Error(io).
+  // status.json, atomically. Throws Error(io).
   void write_status(const nlohmann::json& status);
 
   std::size_t records() const { return ids_.size(); }

@@ -1,10 +1,10 @@
-#include "status.hpp"
+#include "daemon/status.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "frame_id.hpp"
+#include "daemon/frame_id.hpp"
 
 namespace shadescan {
 namespace {
@@ -13,16 +13,36 @@ constexpr auto rate_window = std::chrono::seconds(5);
 
 }  // namespace
 
+const char* to_string(DaemonState state) noexcept {
+  switch (state) {
+    case DaemonState::starting:
+      return "starting";
+    case DaemonState::running:
+      return "running";
+    case DaemonState::blocked:
+      return "blocked";
+    case DaemonState::stopping:
+      return "stopping";
+    case DaemonState::stopped:
+      return "stopped";
+    case DaemonState::failed:
+      return "failed";
+  }
+  return "unknown";
+}
+
 nlohmann::json status_json(const DaemonStatus& s) {
   return {
-      {"state", s.state},
+      {"state", to_string(s.state)},
       {"started_at", rfc3339(s.started_at)},
       {"updated_at", rfc3339(std::chrono::system_clock::now())},
       {"source_kind", s.source_kind},
       {"source_state", s.source_state},
       {"frames_captured", s.frames_captured},
       {"frames_published", s.frames_published},
-      {"frames_dropped", s.frames_dropped},
+      {"frames_dropped", s.frames_dropped.total()},
+      {"frames_dropped_by_reason",
+       {{"superseded", s.frames_dropped.superseded}, {"damaged", s.frames_dropped.damaged}}},
       {"frames_failed", s.frames_failed},
       {"reconnects", s.reconnects},
       {"fps", std::round(s.fps * 100) / 100},
@@ -33,9 +53,9 @@ nlohmann::json status_json(const DaemonStatus& s) {
 std::string status_line(const DaemonStatus& s) {
   char text[256];
   std::snprintf(text, sizeof text, "%s: %llu published, %llu failed, %llu dropped, %.1f fps",
-                s.state.c_str(), static_cast<unsigned long long>(s.frames_published),
+                to_string(s.state), static_cast<unsigned long long>(s.frames_published),
                 static_cast<unsigned long long>(s.frames_failed),
-                static_cast<unsigned long long>(s.frames_dropped), s.fps);
+                static_cast<unsigned long long>(s.frames_dropped.total()), s.fps);
   return text;
 }
 

@@ -7,16 +7,29 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "capture/source.hpp"
+
 namespace shadescan {
 
+enum class DaemonState {
+  starting,
+  running,
+  blocked,  // the spool refuses writes (full disk): the frame in hand is retried every second
+  stopping,
+  stopped,
+  failed,  // the source failed beyond recovery; the daemon exits 1
+};
+
+const char* to_string(DaemonState state) noexcept;
+
 struct DaemonStatus {
-  std::string state = "starting";  // starting | running | blocked | stopping | stopped | failed
+  DaemonState state = DaemonState::starting;
   std::chrono::system_clock::time_point started_at = std::chrono::system_clock::now();
   std::string source_kind;
   std::string source_state;
   std::uint64_t frames_captured = 0;
   std::uint64_t frames_published = 0;
-  std::uint64_t frames_dropped = 0;
+  DropCounts frames_dropped;  // status.json: frames_dropped (total) and frames_dropped_by_reason
   std::uint64_t frames_failed = 0;
   std::uint64_t reconnects = 0;
   double fps = 0;          // frames finished (published or failed) per second, last 5 s

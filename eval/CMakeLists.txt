@@ -1,11 +1,6 @@
-# The ground-truth benchmark (issue 5): metric, runner of every mode on every scene, reports.
-add_library(shadescan_eval
-  metrics.cpp
-  runner.cpp
-  report.cpp
-  chart.cpp
-)
-target_include_directories(shadescan_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shadescan_eval PUBLIC shadescan_pipeline shadescan_synth
-  PRIVATE opencv_imgproc opencv_imgcodecs shadescan_warnings)
-
+# The ground-truth benchmark: metric, runner of every mode on every scene, reports.
+shadescan_library(shadescan_eval
+  HEADERS metrics.hpp runner.hpp report.hpp chart.hpp
+  SOURCES metrics.cpp runner.cpp report.cpp chart.cpp
+  PUBLIC shadescan_pipeline shadescan_synth shadescan_base
+  PRIVATE opencv_imgproc)

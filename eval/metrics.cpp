@@ -6,7 +6,7 @@
 #include <numeric>
 #include <string>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan::eval {
 

@@ -7,7 +7,8 @@
 #include <fstream>
 #include <system_error>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "base/files.hpp"
 
 namespace shadescan::eval {
 namespace {
@@ -131,23 +132,7 @@ std::string csv_table(const std::vector<EvalRow>& rows) {
 }
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw Error(ErrorKind::io, "cannot write '" + path.string() + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(ErrorKind::io, "cannot write '" + path.string() + "': " + ec.message());
-  }
+  write_file_atomic(path, text);
 }
 
 }  // namespace shadescan::eval

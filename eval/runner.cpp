@@ -1,10 +1,11 @@
 #include "eval/runner.hpp"
+#include "base/text.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 #include "pipeline/modes.hpp"
 #include "synth/surface.hpp"
 
@@ -30,9 +31,7 @@ void check_names(const EvalOptions& options) {
   const auto& known = synth::scene_names();
   for (const auto& s : options.scenes) {
     if (std::find(known.begin(), known.end(), s) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw Error(ErrorKind::usage, "unknown scene '" + s + "' (known: " + list + ")");
+      throw Error(ErrorKind::usage, "unknown scene '" + s + "' (known: " + join(known) + ")");
     }
   }
   synth::SceneOptions probe;

@@ -1,32 +1,14 @@
-# The image -> mesh library: no daemon, device or config code in here.
-add_library(shadescan_pipeline
-  error.cpp
-  params.cpp
-  image_io.cpp
-  outline.cpp
-  vertices.cpp
-  mesh_cgal.cpp
-  intensity.cpp
-  flat_regions.cpp
-  cutting.cpp
-  median_smooth.cpp
-  materials.cpp
-  albedo.cpp
-  eikonal.cpp
-  color_sfs.cpp
-  tsai_shah.cpp
-  modes.cpp
-  reconstruct.cpp
-  model.cpp
-  model_io.cpp
-  frame_memory.cpp
-)
-target_include_directories(shadescan_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shadescan_pipeline
-  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs OpenMeshCore
-  PRIVATE CGAL::CGAL shadescan_warnings)
-# OpenMesh's headers are not warning-clean under -Wpedantic: include them as system headers.
-get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
-if(_om_inc)
-  target_include_directories(shadescan_pipeline SYSTEM PUBLIC ${_om_inc})
-endif()
+# pipeline: image -> mesh, compute only (no files, devices, config or time). The paper's stages
+# live in paper/, the shape-from-shading modes in sfs/; modes.cpp names the lists of stages.
+# CGAL stays inside paper/mesh_cgal.cpp.
+shadescan_library(shadescan_pipeline
+  HEADERS params.hpp modes.hpp reconstruct.hpp pixel_values.hpp object_samples.hpp seeded_rng.hpp
+          paper/outline.hpp paper/vertices.hpp paper/mesh.hpp paper/intensity.hpp
+          paper/flat_regions.hpp paper/cutting.hpp paper/median_smooth.hpp
+          sfs/materials.hpp sfs/albedo.hpp sfs/eikonal.hpp sfs/color_sfs.hpp sfs/tsai_shah.hpp
+  SOURCES params.cpp modes.cpp reconstruct.cpp pixel_values.cpp object_samples.cpp
+          paper/outline.cpp paper/vertices.cpp paper/mesh_cgal.cpp paper/intensity.cpp
+          paper/flat_regions.cpp paper/cutting.cpp paper/median_smooth.cpp
+          sfs/materials.cpp sfs/albedo.cpp sfs/eikonal.cpp sfs/color_sfs.cpp sfs/tsai_shah.cpp
+  PUBLIC shadescan_base opencv_core opencv_imgproc
+  PRIVATE CGAL::CGAL)

@@ -1,15 +1,17 @@
-#include "modes.hpp"
+#include "pipeline/modes.hpp"
 
 #include <algorithm>
 #include <numeric>
 
-#include "color_sfs.hpp"
-#include "cutting.hpp"
-#include "error.hpp"
-#include "flat_regions.hpp"
-#include "median_smooth.hpp"
-#include "reconstruct.hpp"
-#include "tsai_shah.hpp"
+#include "base/error.hpp"
+#include "base/text.hpp"
+#include "pipeline/paper/cutting.hpp"
+#include "pipeline/paper/flat_regions.hpp"
+#include "pipeline/paper/median_smooth.hpp"
+#include "pipeline/pixel_values.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "pipeline/sfs/color_sfs.hpp"
+#include "pipeline/sfs/tsai_shah.hpp"
 
 namespace shadescan {
 namespace {
@@ -114,13 +116,18 @@ const std::vector<Mode>& modes() {
   return all;
 }
 
+std::vector<std::string> mode_names() {
+  std::vector<std::string> names;
+  for (const auto& m : modes()) names.push_back(m.name);
+  return names;
+}
+
 const Mode& find_mode(std::string_view name) {
-  std::string known;
   for (const auto& m : modes()) {
     if (m.name == name) return m;
-    known += (known.empty() ? "" : ", ") + m.name;
   }
-  throw Error(ErrorKind::usage, "unknown mode '" + std::string(name) + "' (known: " + known + ")");
+  throw Error(ErrorKind::usage,
+              "unknown mode '" + std::string(name) + "' (known: " + join(mode_names()) + ")");
 }
 
 }  // namespace shadescan

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "intensity.hpp"
-#include "params.hpp"
+#include "pipeline/paper/intensity.hpp"
+#include "pipeline/params.hpp"
 
 namespace shadescan {
 
@@ -29,6 +29,7 @@ struct Mode {
 };
 
 const std::vector<Mode>& modes();
+std::vector<std::string> mode_names();
 const Mode& find_mode(std::string_view name);  // throws Error(usage) listing the known modes
 
 }  // namespace shadescan

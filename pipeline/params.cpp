@@ -1,4 +1,4 @@
-#include "params.hpp"
+#include "pipeline/params.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -6,7 +6,9 @@
 #include <functional>
 #include <limits>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/hash.hpp"
+#include "base/text.hpp"
 
 namespace shadescan {
 namespace {
@@ -168,10 +170,10 @@ void set_param(Params& params, std::string_view key, std::string_view value) {
       return;
     }
   }
-  std::string known;
-  for (const auto& f : fields()) known += (known.empty() ? "" : ", ") + f.info.key;
+  std::vector<std::string> known;
+  for (const auto& f : fields()) known.push_back(f.info.key);
   throw Error(ErrorKind::usage,
-              "unknown parameter '" + std::string(key) + "' (known: " + known + ")");
+              "unknown parameter '" + std::string(key) + "' (known: " + join(known) + ")");
 }
 
 std::vector<std::pair<std::string, std::string>> describe(const Params& params) {
@@ -181,17 +183,10 @@ std::vector<std::pair<std::string, std::string>> describe(const Params& params) 
 }
 
 std::string params_hash(const Params& params) {
-  // FNV-1a 64 over "key=value\n" lines: stable across runs and builds, unlike std::hash.
-  std::uint64_t h = 14695981039346656037ull;
-  for (const auto& [key, value] : describe(params)) {
-    for (char c : key + "=" + value + "\n") {
-      h ^= static_cast<unsigned char>(c);
-      h *= 1099511628211ull;
-    }
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  // Over "key=value\n" lines, so that adding a key changes the digest of every model.
+  Fnv1a h;
+  for (const auto& [key, value] : describe(params)) h.add(key + "=" + value + "\n");
+  return h.hex();
 }
 
 }  // namespace shadescan

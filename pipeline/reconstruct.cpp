@@ -1,11 +1,11 @@
-#include "reconstruct.hpp"
+#include "pipeline/reconstruct.hpp"
 
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
-#include "error.hpp"
-#include "modes.hpp"
-#include "vertices.hpp"
+#include "base/error.hpp"
+#include "pipeline/modes.hpp"
+#include "pipeline/paper/vertices.hpp"
 
 namespace shadescan {
 namespace {

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "cutting.hpp"
-#include "mesh.hpp"
-#include "outline.hpp"
-#include "params.hpp"
+#include "pipeline/paper/cutting.hpp"
+#include "pipeline/paper/mesh.hpp"
+#include "pipeline/paper/outline.hpp"
+#include "pipeline/params.hpp"
 
 namespace shadescan {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan::render {
 namespace {

@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <string_view>
 
-#include "pipeline/model.hpp"
+#include "io/model.hpp"
 
 namespace shadescan::render {
 

@@ -1,15 +1,7 @@
-# Ground-truth Lambertian scenes (issue 2 item 6, issue 5 item 1): one file per scene.
-add_library(shadescan_synth
-  surface.cpp
-  shapes.cpp
-  sphere_plate.cpp
-  lettered_dome.cpp
-  vase.cpp
-  patches.cpp
-  concave.cpp
-  two_objects.cpp
-  registry.cpp
-  scene_files.cpp
-)
-target_include_directories(shadescan_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shadescan_synth PUBLIC shadescan_pipeline PRIVATE shadescan_warnings)
+# Ground-truth Lambertian scenes: one file per scene, and the files a scene is written to.
+shadescan_library(shadescan_synth
+  HEADERS scene.hpp surface.hpp shapes.hpp scene_files.hpp
+  SOURCES surface.cpp shapes.cpp sphere_plate.cpp lettered_dome.cpp vase.cpp patches.cpp
+          concave.cpp two_objects.cpp registry.cpp scene_files.cpp
+  PUBLIC shadescan_base opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs)

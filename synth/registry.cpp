@@ -1,7 +1,8 @@
 #include <string>
 #include <utility>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "base/text.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan::synth {
@@ -39,9 +40,8 @@ Scene make_scene(std::string_view name, const SceneOptions& options) {
       return function(options);
     }
   }
-  std::string list;
-  for (const std::string& known : scene_names()) list += (list.empty() ? "" : ", ") + known;
-  throw Error(ErrorKind::usage, "unknown scene '" + std::string(name) + "' (scenes: " + list + ")");
+  throw Error(ErrorKind::usage,
+              "unknown scene '" + std::string(name) + "' (scenes: " + join(scene_names()) + ")");
 }
 
 Scene make_scene(std::string_view name, cv::Size size) {

@@ -1,28 +1,20 @@
 #include "synth/scene_files.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "base/files.hpp"
+#include "base/text.hpp"
 
 namespace shadescan::synth {
 
 namespace {
 
 std::string lower_extension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+  const std::string ext = lowercase_extension(path);
+  return ext.empty() ? ext : "." + ext;
 }
 
 std::vector<unsigned char> encode(const std::string& ext, const cv::Mat& picture,
@@ -42,59 +34,6 @@ std::vector<unsigned char> encode(const std::string& ext, const cv::Mat& picture
   }
   return bytes;
 }
-
-std::string errno_text() { return std::strerror(errno); }
-
-// Owns a temporary file beside its target: removed unless committed by rename.
-class StagedFile {
- public:
-  explicit StagedFile(const std::filesystem::path& target) : target_(target) {
-    const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : ".";
-    std::string pattern = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-    fd_ = ::mkstemp(pattern.data());
-    if (fd_ < 0) {
-      throw Error(ErrorKind::io, "cannot create a file in '" + dir.string() + "': " + errno_text());
-    }
-    temp_ = pattern;
-  }
-  StagedFile(const StagedFile&) = delete;
-  StagedFile& operator=(const StagedFile&) = delete;
-  ~StagedFile() {
-    if (fd_ >= 0) ::close(fd_);
-    if (!committed_) ::unlink(temp_.c_str());
-  }
-
-  void write(const std::vector<unsigned char>& bytes) {
-    size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) fail("write");
-      done += static_cast<size_t>(n);
-    }
-    // mkstemp makes 0600 files; outputs are ordinary pictures others may read.
-    if (::fchmod(fd_, 0644) != 0) fail("chmod");
-    if (::fsync(fd_) != 0) fail("fsync");
-    const int fd = fd_;
-    fd_ = -1;
-    if (::close(fd) != 0) fail("close");
-  }
-
-  void commit() {
-    if (::rename(temp_.c_str(), target_.c_str()) != 0) fail("rename");
-    committed_ = true;
-  }
-
- private:
-  [[noreturn]] void fail(const char* what) {
-    throw Error(ErrorKind::io, std::string(what) + " '" + target_.string() + "': " + errno_text());
-  }
-
-  std::filesystem::path target_;
-  std::filesystem::path temp_;
-  int fd_ = -1;
-  bool committed_ = false;
-};
 
 }  // namespace
 
@@ -152,8 +91,9 @@ void write_scene_files(const Scene& scene, const SceneFiles& files) {
 
   std::vector<std::unique_ptr<StagedFile>> staged;
   for (const Output& output : outputs) {
-    staged.push_back(std::make_unique<StagedFile>(output.path));
-    staged.back()->write(output.bytes);
+    staged.push_back(std::make_unique<StagedFile>(
+        output.path,
+        std::string_view(reinterpret_cast<const char*>(output.bytes.data()), output.bytes.size())));
   }
   // Renames come last and rarely fail once every file has been written and synced.
   for (auto& file : staged) file->commit();

@@ -1,4 +1,4 @@
-#include "camera_listing.hpp"
+#include "capture/camera/camera_listing.hpp"
 
 #include <fcntl.h>
 
@@ -10,9 +10,9 @@
 #include <cstring>
 #include <filesystem>
 
-#include "camera_manager.hpp"
-#include "capture/owned_fd.hpp"
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "base/owned_fd.hpp"
+#include "capture/camera/camera_manager.hpp"
 
 namespace shadescan {
 namespace {

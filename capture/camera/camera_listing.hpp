@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "v4l2_formats.hpp"
+#include "capture/camera/v4l2_formats.hpp"
 
 namespace shadescan {
 

@@ -1,10 +1,10 @@
-#include "camera_manager.hpp"
+#include "capture/camera/camera_manager.hpp"
 
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan {
 

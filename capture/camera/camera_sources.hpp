@@ -5,28 +5,10 @@
 #include <memory>
 #include <string>
 
+#include "capture/camera_options.hpp"
 #include "capture/source.hpp"
 
 namespace shadescan {
-
-struct V4l2Options {
-  std::string device = "/dev/video0";
-  std::string format = "auto";  // "auto" | "yuyv" | "mjpeg" | "grey"
-  int width = 640;
-  int height = 480;
-  int fps = 30;
-  int buffers = 4;
-  int timeout_ms = 1000;
-  // Reopen back-off after a loss: doubles from min to max, reset by the first good frame.
-  int reconnect_min_ms = 100;
-  int reconnect_max_ms = 2000;
-};
-
-struct LibcameraOptions {
-  std::string camera;  // libcamera id; empty = the first camera
-  int width = 640;
-  int height = 480;
-};
 
 // Never throws for a missing device: the source starts in state waiting/disconnected.
 // Throws Error(config) for options that can never work (unknown format, zero buffers).

@@ -1,4 +1,4 @@
-#include "frame_check.hpp"
+#include "capture/camera/frame_check.hpp"
 
 #include <linux/videodev2.h>
 

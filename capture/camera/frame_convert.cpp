@@ -1,4 +1,4 @@
-#include "frame_convert.hpp"
+#include "capture/camera/frame_convert.hpp"
 
 #include <linux/videodev2.h>
 
@@ -6,8 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "jpeg_huffman.hpp"
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "capture/camera/jpeg_huffman.hpp"
 
 namespace shadescan {
 namespace {

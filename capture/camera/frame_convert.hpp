@@ -3,7 +3,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "raw_frame.hpp"
+#include "capture/camera/raw_frame.hpp"
 
 namespace shadescan {
 

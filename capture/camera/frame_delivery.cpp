@@ -1,8 +1,8 @@
-#include "frame_delivery.hpp"
+#include "capture/camera/frame_delivery.hpp"
 
 #include <exception>
 
-#include "frame_convert.hpp"
+#include "capture/camera/frame_convert.hpp"
 
 namespace shadescan {
 
@@ -18,12 +18,15 @@ std::optional<Frame> take_decoded_frame(LatestSlot<RawFrame>& slot,
       Frame frame;
       frame.bgr = to_bgr(*raw);
       frame.captured_at = raw->captured_at;
-      frame.sequence = delivered++;
+      {
+        std::lock_guard lock(mutex);  // status() reads it for the captured count
+        frame.sequence = delivered++;
+      }
       frame.origin = origin();
       return frame;
     } catch (const std::exception& e) {  // does not decode, or an OpenCV assertion
       std::lock_guard lock(mutex);
-      ++status.dropped;
+      ++status.dropped.damaged;
       status.last_error = e.what();
     }
   } while (std::chrono::steady_clock::now() < deadline);

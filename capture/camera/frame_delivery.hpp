@@ -9,10 +9,10 @@
 #include <optional>
 #include <string>
 
+#include "capture/camera/raw_frame.hpp"
 #include "capture/frame.hpp"
+#include "capture/latest_slot.hpp"
 #include "capture/source.hpp"
-#include "latest_slot.hpp"
-#include "raw_frame.hpp"
 
 namespace shadescan {
 

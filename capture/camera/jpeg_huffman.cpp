@@ -1,4 +1,4 @@
-#include "jpeg_huffman.hpp"
+#include "capture/camera/jpeg_huffman.hpp"
 
 #include <array>
 #include <cstddef>

@@ -1,4 +1,4 @@
-#include "libcamera_session.hpp"
+#include "capture/camera/libcamera_session.hpp"
 
 #include <linux/videodev2.h>
 
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan {
 namespace {

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "camera_sources.hpp"
-#include "mapped_buffer.hpp"
-#include "raw_frame.hpp"
+#include "base/mapped_buffer.hpp"
+#include "capture/camera/camera_sources.hpp"
+#include "capture/camera/raw_frame.hpp"
 
 namespace shadescan {
 

@@ -7,13 +7,13 @@
 #include <mutex>
 #include <thread>
 
-#include "camera_manager.hpp"
-#include "camera_sources.hpp"
-#include "frame_check.hpp"
-#include "frame_delivery.hpp"
-#include "latest_slot.hpp"
-#include "libcamera_session.hpp"
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "capture/camera/camera_manager.hpp"
+#include "capture/camera/camera_sources.hpp"
+#include "capture/camera/frame_check.hpp"
+#include "capture/camera/frame_delivery.hpp"
+#include "capture/camera/libcamera_session.hpp"
+#include "capture/latest_slot.hpp"
 
 namespace shadescan {
 namespace {
@@ -46,7 +46,9 @@ class LibcameraSource final : public Source {
   SourceStatus status() const override {
     std::lock_guard lock(mutex_);
     SourceStatus status = status_;
-    status.dropped += replaced_ + refused_;
+    status.dropped.superseded += replaced_;
+    status.dropped.damaged += refused_;
+    status.captured = delivered_ + status.dropped.total();
     return status;
   }
 

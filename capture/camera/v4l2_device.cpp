@@ -1,4 +1,5 @@
-#include "v4l2_device.hpp"
+#include "capture/camera/v4l2_device.hpp"
+#include "base/text.hpp"
 
 #include <fcntl.h>
 #include <linux/videodev2.h>
@@ -9,9 +10,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "frame_check.hpp"
-#include "pipeline/error.hpp"
-#include "v4l2_formats.hpp"
+#include "base/error.hpp"
+#include "capture/camera/frame_check.hpp"
+#include "capture/camera/v4l2_formats.hpp"
 
 namespace shadescan {
 namespace {
@@ -30,10 +31,9 @@ std::uint32_t choose_fourcc(const std::string& wanted, const std::vector<V4l2For
     return std::any_of(offered.begin(), offered.end(),
                        [&](const V4l2Format& f) { return f.fourcc == fourcc; });
   };
-  std::string list;
-  for (const V4l2Format& f : offered)
-    list += (list.empty() ? "" : ", ") + fourcc_to_string(f.fourcc);
-  if (list.empty()) list = "none";
+  std::vector<std::string> names;
+  for (const V4l2Format& f : offered) names.push_back(fourcc_to_string(f.fourcc));
+  const std::string list = names.empty() ? "none" : join(names);
   if (wanted != "auto") {
     const std::uint32_t fourcc = fourcc_of(wanted);
     if (!has(fourcc)) {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "camera_sources.hpp"
-#include "capture/owned_fd.hpp"
-#include "mapped_buffer.hpp"
-#include "raw_frame.hpp"
+#include "base/mapped_buffer.hpp"
+#include "base/owned_fd.hpp"
+#include "capture/camera/camera_sources.hpp"
+#include "capture/camera/raw_frame.hpp"
 
 namespace shadescan {
 

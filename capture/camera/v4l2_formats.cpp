@@ -1,4 +1,4 @@
-#include "v4l2_formats.hpp"
+#include "capture/camera/v4l2_formats.hpp"
 
 #include <linux/videodev2.h>
 #include <sys/ioctl.h>
@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan {
 

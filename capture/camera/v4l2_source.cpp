@@ -14,12 +14,12 @@
 #include <mutex>
 #include <thread>
 
-#include "camera_sources.hpp"
-#include "capture/owned_fd.hpp"
-#include "frame_delivery.hpp"
-#include "latest_slot.hpp"
-#include "pipeline/error.hpp"
-#include "v4l2_device.hpp"
+#include "base/error.hpp"
+#include "base/owned_fd.hpp"
+#include "capture/camera/camera_sources.hpp"
+#include "capture/camera/frame_delivery.hpp"
+#include "capture/camera/v4l2_device.hpp"
+#include "capture/latest_slot.hpp"
 
 namespace shadescan {
 namespace {
@@ -66,7 +66,9 @@ class V4l2Source final : public Source {
 
   SourceStatus status() const override {
     std::lock_guard lock(mutex_);
-    return status_;
+    SourceStatus status = status_;
+    status.captured = delivered_ + status.dropped.total();
+    return status;
   }
 
  private:
@@ -129,7 +131,8 @@ class V4l2Source final : public Source {
         replaced = slot_.put(std::move(*capture.frame));
       }
       std::lock_guard lock(mutex_);
-      status_.dropped += capture.skipped + capture.refused + (replaced ? 1 : 0);
+      status_.dropped.superseded += capture.skipped + (replaced ? 1 : 0);
+      status_.dropped.damaged += capture.refused;
       if (capture.refused > 0) status_.last_error = capture.refusal;
     }
   }

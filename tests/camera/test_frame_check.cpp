@@ -4,9 +4,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "base/error.hpp"
 #include "capture/camera/frame_check.hpp"
 #include "capture/camera/frame_convert.hpp"
-#include "pipeline/error.hpp"
 
 namespace shadescan {
 namespace {

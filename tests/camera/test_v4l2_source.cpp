@@ -3,9 +3,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "base/error.hpp"
 #include "capture/camera/camera_sources.hpp"
 #include "fake_camera.hpp"
-#include "pipeline/error.hpp"
 
 namespace shadescan {
 namespace {
@@ -170,7 +170,7 @@ TEST_F(V4l2SourceTest, SlowConsumerGetsNewestFrameAndDropsAreCounted) {
   const auto frame = source->next(1s);
   ASSERT_TRUE(frame.has_value());
   EXPECT_EQ(frame->sequence, 1u);
-  EXPECT_GE(source->status().dropped, 8u);
+  EXPECT_GE(source->status().dropped.total(), 8u);
 }
 
 TEST_F(V4l2SourceTest, UnplugAndReplugAreRecovered) {
@@ -281,7 +281,7 @@ TEST_F(V4l2SourceTest, ShortFramesAreDroppedAndCounted) {
   const auto frames = take(*source, 6);
   ASSERT_EQ(frames.size(), 6u);
   for (const Frame& frame : frames) EXPECT_EQ(frame.bgr.rows, 240);
-  EXPECT_GE(source->status().dropped, 5u);
+  EXPECT_GE(source->status().dropped.total(), 5u);
   EXPECT_NE(source->status().last_error.find("short frame"), std::string::npos)
       << source->status().last_error;
   EXPECT_EQ(source->status().state, SourceState::streaming);
@@ -295,7 +295,7 @@ TEST_F(V4l2SourceTest, CorruptMjpegIsDroppedAndCounted) {
   const auto frames = take(*source, 6);
   ASSERT_EQ(frames.size(), 6u);
   for (const Frame& frame : frames) EXPECT_FALSE(frame.bgr.empty());
-  EXPECT_GE(source->status().dropped, 5u);
+  EXPECT_GE(source->status().dropped.total(), 5u);
   const std::string error = source->status().last_error;
   EXPECT_TRUE(error.find("SOI") != std::string::npos || error.find("EOI") != std::string::npos)
       << error;

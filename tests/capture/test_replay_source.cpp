@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/videoio.hpp>
+#include <thread>
 
 #include "capture/replay_source.hpp"
 #include "support.hpp"
@@ -113,6 +114,39 @@ TEST(ReplaySource, PacedSourceReturnsNothingBeforeTheNextFrameIsDue) {
   EXPECT_TRUE(source->next(100ms));
   EXPECT_FALSE(source->next(50ms));
   EXPECT_EQ(source->status().state, SourceState::streaming);
+}
+
+TEST(ReplaySource, LiveReplayHandsOverTheNewestFrameAndNeverDecodesTheOthers) {
+  TempDir dir;
+  // Four damaged frames, then a good one: if any superseded frame were decoded, its failure
+  // would show as a damaged drop or a last_error.
+  for (const char* name : {"a.png", "b.png", "c.png", "d.png"})
+    test::write_text(dir / name, "\x89PNG damaged");
+  test::write_disc(dir / "e.png", 1);
+  const auto source = make_replay_source({.path = dir.path(), .fps = 0, .loop = 1, .live = true});
+  // The replay plays on its own clock, like a camera: wait until it has played everything.
+  for (int i = 0; i < 200 && source->status().captured < 5; ++i) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(source->status().captured, 5u);
+  const std::optional<Frame> frame = source->next(500ms);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->origin, "e.png");
+  EXPECT_FALSE(frame->failure);
+  EXPECT_EQ(frame->sequence, 0u);
+  const SourceStatus status = source->status();
+  EXPECT_EQ(status.dropped.superseded, 4u);
+  EXPECT_EQ(status.dropped.damaged, 0u);
+  EXPECT_TRUE(status.last_error.empty()) << status.last_error;
+  EXPECT_FALSE(source->next(50ms));
+  EXPECT_EQ(source->status().state, SourceState::finished);
+}
+
+TEST(ReplaySource, PacedReplayDeliversEveryFrameAndDropsNone) {
+  TempDir dir;
+  for (const char* name : {"a.png", "b.png", "c.png"}) test::write_disc(dir / name, name[0]);
+  const auto source = make_replay_source({.path = dir.path(), .fps = 0, .loop = 3});
+  EXPECT_EQ(drain(*source).size(), 9u);
+  EXPECT_EQ(source->status().captured, 9u);
+  EXPECT_EQ(source->status().dropped.total(), 0u);
 }
 
 }  // namespace

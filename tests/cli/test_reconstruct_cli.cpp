@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
-#include "pipeline/model_io.hpp"
+#include "io/model_files.hpp"
 #include "support/run_command.hpp"
 #include "synth/scene.hpp"
 

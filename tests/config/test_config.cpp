@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "base/error.hpp"
 #include "config/config.hpp"
-#include "pipeline/error.hpp"
 
 namespace shadescan {
 namespace {

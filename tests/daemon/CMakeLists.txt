@@ -7,7 +7,8 @@ foreach(src ${daemon_tests})
     ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(daemon_${name} PRIVATE
     SHADESCAN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SHADESCAN_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_link_libraries(daemon_${name} PRIVATE shadescan_daemon GTest::gtest_main
+  target_link_libraries(daemon_${name} PRIVATE shadescan_daemon opencv_imgcodecs opencv_imgproc
+    GTest::gtest_main
     shadescan_warnings)
   # The integration tests run the binary: make sure it is built with them.
   add_dependencies(daemon_${name} shadescand)

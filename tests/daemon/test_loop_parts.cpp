@@ -1,11 +1,9 @@
-// Small parts of the daemon: IDs and timestamps, the frame queue, records, status.
+// Small parts of the daemon: IDs and timestamps, frame results and their records, status.
 #include <gtest/gtest.h>
 
-#include <thread>
-
 #include "daemon/frame_id.hpp"
-#include "daemon/frame_queue.hpp"
-#include "daemon/process_frame.hpp"
+#include "daemon/frame_result.hpp"
+#include "daemon/record.hpp"
 #include "daemon/status.hpp"
 #include "support.hpp"
 
@@ -38,51 +36,6 @@ TEST(FrameId, Rfc3339InUtcWithMicroseconds) {
   EXPECT_EQ(rfc3339(at(0)), "1970-01-01T00:00:00.000000Z");
 }
 
-Frame numbered(std::uint64_t n) {
-  Frame f;
-  f.sequence = n;
-  return f;
-}
-
-TEST(FrameQueue, NewestWinsForALiveSource) {
-  FrameQueue q(2, true);
-  for (std::uint64_t n = 0; n < 5; ++n) EXPECT_TRUE(q.push(numbered(n)));
-  EXPECT_EQ(q.dropped(), 3u);
-  EXPECT_EQ(q.pop(0ms)->sequence, 3u);
-  EXPECT_EQ(q.pop(0ms)->sequence, 4u);
-  EXPECT_FALSE(q.pop(10ms));
-}
-
-TEST(FrameQueue, FileBackedProducerWaitsInsteadOfDropping) {
-  FrameQueue q(1, false);
-  EXPECT_TRUE(q.push(numbered(0)));
-  std::atomic<bool> pushed{false};
-  std::thread producer([&] {
-    q.push(numbered(1));
-    pushed = true;
-  });
-  std::this_thread::sleep_for(50ms);
-  EXPECT_FALSE(pushed);  // full: the producer is held, nothing dropped
-  EXPECT_EQ(q.pop(0ms)->sequence, 0u);
-  producer.join();
-  EXPECT_TRUE(pushed);
-  EXPECT_EQ(q.pop(0ms)->sequence, 1u);
-  EXPECT_EQ(q.dropped(), 0u);
-}
-
-TEST(FrameQueue, CloseReleasesAWaitingProducerAndReturnsWhatWasQueued) {
-  FrameQueue q(1, false);
-  q.push(numbered(7));
-  bool result = true;
-  std::thread producer([&] { result = q.push(numbered(8)); });
-  std::this_thread::sleep_for(20ms);
-  const std::deque<Frame> left = q.close();
-  producer.join();
-  EXPECT_FALSE(result);
-  ASSERT_EQ(left.size(), 1u);
-  EXPECT_EQ(left.front().sequence, 7u);
-}
-
 TEST(ProcessFrame, GoodFrameGivesAModelAndAFullRecord) {
   Frame f;
   f.bgr = test::disc_image(2);
@@ -90,31 +43,34 @@ TEST(ProcessFrame, GoodFrameGivesAModelAndAFullRecord) {
   f.sequence = 3;
   f.captured_at = at(1'765'000'000'000'000);
   const FrameResult r = process_frame(f, Params{}, "the-id");
-  ASSERT_TRUE(r.ok()) << r.record.dump();
-  EXPECT_EQ(r.record["id"], "the-id");
-  EXPECT_EQ(r.record["input"], "x.png");
-  EXPECT_EQ(r.record["frame"], 3);
-  EXPECT_EQ(r.record["captured_at"], "2025-12-06T05:46:40.000000Z");
-  EXPECT_EQ(r.record["params_hash"], params_hash(Params{}));
-  EXPECT_EQ(r.record["vertices"].get<std::size_t>(), r.model->n_vertices());
-  EXPECT_EQ(r.record["faces"].get<std::size_t>(), r.model->n_faces());
-  EXPECT_TRUE(r.record["timings_ms"].contains("build_model"));
-  EXPECT_GT(r.record["timings_ms"].size(), 2u);
+  const nlohmann::json record = record_json(r);
+  ASSERT_TRUE(r.ok()) << record.dump();
+  EXPECT_EQ(record["id"], "the-id");
+  EXPECT_EQ(record["input"], "x.png");
+  EXPECT_EQ(record["frame"], 3);
+  EXPECT_EQ(record["captured_at"], "2025-12-06T05:46:40.000000Z");
+  EXPECT_EQ(record["params_hash"], params_hash(Params{}));
+  EXPECT_EQ(record["vertices"].get<std::size_t>(), r.model->n_vertices());
+  EXPECT_EQ(record["faces"].get<std::size_t>(), r.model->n_faces());
+  EXPECT_TRUE(record["timings_ms"].contains("build_model"));
+  EXPECT_GT(record["timings_ms"].size(), 2u);
 }
 
 TEST(ProcessFrame, FailuresAreRecordsNotExceptions) {
   Frame empty_scene;
   empty_scene.bgr = cv::Mat(100, 100, CV_8UC3, cv::Scalar(30, 30, 30));
   FrameResult r = process_frame(empty_scene, Params{}, "a");
+  nlohmann::json record = record_json(r);
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.record["error_kind"], "no_object");
-  EXPECT_FALSE(r.record["ok"].get<bool>());
+  EXPECT_EQ(record["error_kind"], "no_object");
+  EXPECT_FALSE(record["ok"].get<bool>());
 
   Frame undecodable;
   undecodable.failure = Error(ErrorKind::bad_input, "not an image: empty data");
   r = process_frame(undecodable, Params{}, "b");
-  EXPECT_EQ(r.record["error_kind"], "bad_input");
-  EXPECT_EQ(r.record["error"], "not an image: empty data");
+  record = record_json(r);
+  EXPECT_EQ(record["error_kind"], "bad_input");
+  EXPECT_EQ(record["error"], "not an image: empty data");
 }
 
 TEST(Status, JsonHasEveryFieldOfTheProtocol) {

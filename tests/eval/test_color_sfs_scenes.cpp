@@ -6,9 +6,10 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/albedo.hpp"
-#include "pipeline/color_sfs.hpp"
-#include "pipeline/materials.hpp"
+#include "pipeline/pixel_values.hpp"
+#include "pipeline/sfs/albedo.hpp"
+#include "pipeline/sfs/color_sfs.hpp"
+#include "pipeline/sfs/materials.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan {

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
+#include "base/error.hpp"
 #include "eval/metrics.hpp"
-#include "pipeline/error.hpp"
 
 namespace shadescan::eval {
 namespace {

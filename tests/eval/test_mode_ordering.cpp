@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "base/error.hpp"
 #include "eval/report.hpp"
 #include "eval/runner.hpp"
-#include "pipeline/error.hpp"
 
 namespace shadescan::eval {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/color_sfs.hpp"
+#include "pipeline/sfs/color_sfs.hpp"
 
 namespace shadescan {
 namespace {

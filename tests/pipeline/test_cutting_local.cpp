@@ -1,7 +1,7 @@
 // cutting = "local": each bright region lowered by its own border step.
 #include <gtest/gtest.h>
 
-#include "pipeline/cutting.hpp"
+#include "pipeline/paper/cutting.hpp"
 #include "pipeline/params.hpp"
 
 namespace shadescan {

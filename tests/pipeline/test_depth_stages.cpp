@@ -3,9 +3,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/cutting.hpp"
-#include "pipeline/flat_regions.hpp"
-#include "pipeline/median_smooth.hpp"
+#include "pipeline/paper/cutting.hpp"
+#include "pipeline/paper/flat_regions.hpp"
+#include "pipeline/paper/median_smooth.hpp"
 
 namespace shadescan {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/eikonal.hpp"
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "pipeline/sfs/eikonal.hpp"
 
 namespace shadescan {
 namespace {

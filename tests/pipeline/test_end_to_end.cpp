@@ -5,7 +5,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
+#include "pipeline/modes.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "synth/scene.hpp"
 

@@ -4,9 +4,9 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "pipeline/mesh.hpp"
-#include "pipeline/outline.hpp"
-#include "pipeline/vertices.hpp"
+#include "pipeline/paper/mesh.hpp"
+#include "pipeline/paper/outline.hpp"
+#include "pipeline/paper/vertices.hpp"
 
 namespace shadescan {
 namespace {

@@ -4,7 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/outline.hpp"
+#include "pipeline/paper/outline.hpp"
 
 namespace shadescan {
 namespace {

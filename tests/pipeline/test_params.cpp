@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 #include "pipeline/params.hpp"
 
 namespace shadescan {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/tsai_shah.hpp"
+#include "pipeline/sfs/tsai_shah.hpp"
 
 namespace shadescan {
 namespace {

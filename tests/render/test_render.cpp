@@ -1,8 +1,8 @@
 // The software renderer on models whose picture is known.
 #include <gtest/gtest.h>
 
-#include "pipeline/error.hpp"
-#include "pipeline/model.hpp"
+#include "base/error.hpp"
+#include "io/model.hpp"
 #include "render/render.hpp"
 
 namespace shadescan::render {

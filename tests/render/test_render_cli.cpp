@@ -3,8 +3,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/model.hpp"
-#include "pipeline/model_io.hpp"
+#include "io/model.hpp"
+#include "io/model_files.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "support/run_command.hpp"
 #include "synth/scene.hpp"

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 
 namespace shadescan::test {
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 #include "support/error_kind.hpp"
 #include "synth/scene.hpp"
 #include "synth/scene_files.hpp"

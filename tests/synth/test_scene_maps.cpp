@@ -5,7 +5,7 @@
 #include <functional>
 #include <opencv2/core.hpp>
 
-#include "pipeline/error.hpp"
+#include "base/error.hpp"
 #include "support/error_kind.hpp"
 #include "synth/scene.hpp"
 

@@ -1,0 +1,22 @@
+#pragma once
+// Small text helpers shared by every folder: lists in messages, file extensions, errno.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace shadescan {
+
+// "a, b, c": the lists of known names in error messages.
+std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
+
+std::string lowercase(std::string_view text);
+
+// "out/a.PLY" -> "ply" (no dot; empty when there is no extension).
+std::string lowercase_extension(const std::filesystem::path& path);
+
+// strerror(err), thread-safe.
+std::string errno_text(int err);
+
+}  // namespace shadescan

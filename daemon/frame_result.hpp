@@ -1,0 +1,44 @@
+#pragma once
+// What became of one frame, as typed facts: the daemon decides and counts from these fields, and
+// the spool alone turns them into the JSON record (record.hpp).
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/error.hpp"
+#include "capture/frame.hpp"
+#include "io/model.hpp"
+#include "pipeline/reconstruct.hpp"
+
+namespace shadescan {
+
+struct FrameResult {
+  std::string id;     // frame_id(): "<UTC capture time>-<content key or sequence>"
+  std::string input;  // the frame's origin
+  std::uint64_t frame = 0;
+  std::chrono::system_clock::time_point captured_at;
+  std::string mode;
+  std::string params_hash;
+
+  std::unique_ptr<Model> model;  // null when the frame failed
+  std::size_t vertices = 0;
+  std::size_t faces = 0;
+  double delta = 0;                  // the cutting algorithm's delta, Eq. (2)
+  std::vector<StageTiming> timings;  // per stage, then build_model
+  std::vector<std::string> warnings;
+
+  std::optional<ErrorKind> error_kind;  // set exactly when the frame failed
+  std::string error;
+
+  bool ok() const { return model != nullptr; }
+};
+
+// One frame through the pipeline: a model, or a failure. Never throws for a bad frame: an input
+// the pipeline refuses is an outcome, not a reason to stop the daemon.
+FrameResult process_frame(const Frame& frame, const Params& params, const std::string& id);
+
+}  // namespace shadescan

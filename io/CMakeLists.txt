@@ -1,0 +1,22 @@
+# io: two libraries, so that the frame sources can decode images without linking the algorithms.
+#   shadescan_images  image decoding (bounded, complete files only) and PNG writing
+#   shadescan_models  the OpenMesh model built from a reconstruction, and the model files
+shadescan_library(shadescan_images
+  HEADERS image_decode.hpp png_file.hpp
+  SOURCES image_decode.cpp png_file.cpp
+  PUBLIC shadescan_base opencv_core
+  PRIVATE opencv_imgcodecs opencv_imgproc)
+
+shadescan_library(shadescan_models
+  HEADERS model.hpp model_files.hpp
+  SOURCES model.cpp model_files.cpp
+  PUBLIC shadescan_pipeline shadescan_base OpenMeshCore
+  PRIVATE shadescan_images)
+# OpenMesh's headers are not warning-clean under -Wpedantic: include them as system headers.
+get_target_property(_om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+if(_om_inc)
+  target_include_directories(shadescan_models SYSTEM PUBLIC ${_om_inc})
+  if(TARGET shadescan_models_headers)
+    target_include_directories(shadescan_models_headers SYSTEM PRIVATE ${_om_inc})
+  endif()
+endif()

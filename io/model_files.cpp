@@ -1,0 +1,251 @@
+// Model writers and readers. OpenMesh serialises .om, .ply and .stl into memory and we write the
+// bytes ourselves: that way every failure (EACCES, ENOSPC, ...) carries its errno, and OpenMesh
+// never leaves a half-written file of its own behind. .obj is written by hand (see obj_text).
+
+#include "io/model_files.hpp"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <algorithm>
+#include <charconv>
+#include <initializer_list>
+#include <mutex>
+#include <sstream>
+#include <system_error>
+
+#include "base/error.hpp"
+#include "base/files.hpp"
+#include "base/text.hpp"
+#include "io/png_file.hpp"
+
+namespace shadescan {
+namespace {
+
+namespace fs = std::filesystem;
+using OpenMesh::IO::Options;
+
+// OpenMesh's IOManager and its log streams are process-wide singletons: serialise their use,
+// and keep their chatter ("#bytes written", reader warnings) off the user's stderr. The streams
+// are disabled anew on every call because OpenMesh may re-enable them during a write.
+class QuietOpenMesh {
+ public:
+  QuietOpenMesh() : lock_(mutex()) {
+    omlog().disable();
+    omout().disable();
+    omerr().disable();
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::scoped_lock<std::mutex> lock_;
+};
+
+// Removes the files written so far unless the whole model was written.
+struct WrittenFiles {
+  std::vector<fs::path> paths;
+  bool complete = false;
+  WrittenFiles() = default;
+  WrittenFiles(const WrittenFiles&) = delete;
+  WrittenFiles& operator=(const WrittenFiles&) = delete;
+  ~WrittenFiles() {
+    if (complete) return;
+    for (const fs::path& p : paths) {
+      std::error_code ignored;
+      fs::remove(p, ignored);
+    }
+  }
+};
+
+void write_owned(WrittenFiles& written, const fs::path& path, std::string_view bytes) {
+  // Durable before the caller renames it into place, so that a model that appeared is whole.
+  shadescan::write_file(path, bytes, true);
+  written.paths.push_back(path);  // only now is the file ours to remove
+}
+
+Options om_options(const Model& m) {
+  Options opt = Options::Binary;
+  if (m.has_vertex_colors()) opt += Options::VertexColor;
+  if (m.has_vertex_texcoords2D()) opt += Options::VertexTexCoord;
+  if (m.has_vertex_normals()) opt += Options::VertexNormal;
+  return opt;
+}
+
+Options ply_options(const Model& m) {
+  Options opt = Options::Binary;
+  if (m.has_vertex_colors()) opt += Options::VertexColor;
+  if (m.has_vertex_normals()) opt += Options::VertexNormal;
+  return opt;
+}
+
+// OpenMesh serialises into memory; its bool result is all it says about a failure.
+std::string serialise(const Model& model, const std::string& format, Options opt) {
+  std::ostringstream out(std::ios::out | std::ios::binary);
+  bool ok = false;
+  {
+    const QuietOpenMesh quiet;
+    ok = OpenMesh::IO::write_mesh(model, out, format, opt);
+  }
+  if (!ok || !out)
+    throw Error(ErrorKind::io, "OpenMesh could not serialise the model as ." + format);
+  return std::move(out).str();
+}
+
+// Shortest text that reads back as the same float, independent of the C++ locale.
+void put(std::string& s, float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+// OpenMesh 9.0's OBJ writer cannot reference a texture: it writes a material file (named
+// `.mat`) only for face colours, with Kd entries and no map_Kd, and refuses vertex colours.
+// One OBJ line: the tag, then the values separated by spaces.
+void put_line(std::string& s, const char* tag, std::initializer_list<float> values) {
+  s += tag;
+  for (float x : values) {
+    s += ' ';
+    put(s, x);
+  }
+  s += '\n';
+}
+
+// The OBJ subset we need (v, vt, vn, one material, triangle faces) is a few lines of text.
+std::string obj_text(const Model& m, const std::string& stem) {
+  std::string s;
+  s.reserve(m.n_vertices() * 96 + m.n_faces() * 40);
+  s += "# shadescan model: " + std::to_string(m.n_vertices()) + " vertices, " +
+       std::to_string(m.n_faces()) + " faces\n";
+  s += "mtllib " + stem + ".mtl\n";
+  for (const auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    put_line(s, "v", {p[0], p[1], p[2]});
+  }
+  const bool has_uv = m.has_vertex_texcoords2D();
+  const bool has_n = m.has_vertex_normals();
+  if (has_uv) {
+    for (const auto v : m.vertices()) {
+      const auto& t = m.texcoord2D(v);
+      put_line(s, "vt", {t[0], t[1]});
+    }
+  }
+  if (has_n) {
+    for (const auto v : m.vertices()) {
+      const auto& n = m.normal(v);
+      put_line(s, "vn", {n[0], n[1], n[2]});
+    }
+  }
+  s += "usemtl " + stem + "\n";
+  // One vt and one vn per vertex, so a corner's three indices are equal (OBJ counts from 1).
+  for (const auto f : m.faces()) {
+    s += 'f';
+    for (const auto v : m.fv_range(f)) {
+      const std::string i = std::to_string(v.idx() + 1);
+      s += ' ';
+      s += i;
+      if (has_uv || has_n) s += '/';
+      if (has_uv) s += i;
+      if (has_n) s += "/" + i;
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+std::string mtl_text(const std::string& stem) {
+  // White diffuse, no specular: the texture alone gives the colour, as in the input image.
+  return "newmtl " + stem + "\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\nmap_Kd " + stem +
+         ".png\n";
+}
+
+std::string png_bytes(const cv::Mat& texture) {
+  if (texture.empty()) throw Error(ErrorKind::usage, "writing .obj needs the texture image");
+  return encode_png(texture);
+}
+
+bool is_model_format(std::string_view f) {
+  const auto& all = model_formats();
+  return std::find(all.begin(), all.end(), f) != all.end();
+}
+
+}  // namespace
+
+const std::vector<std::string>& model_formats() {
+  static const std::vector<std::string> formats{"om", "ply", "obj", "stl"};
+  return formats;
+}
+
+std::string format_of(const fs::path& path) {
+  std::string ext = lowercase_extension(path);
+  if (!is_model_format(ext))
+    throw Error(ErrorKind::usage,
+                "unknown model format of " + path.string() + ": use .om, .ply, .obj or .stl");
+  return ext;
+}
+
+std::vector<fs::path> write_model(const Model& model, const fs::path& dir, const std::string& stem,
+                                  std::string_view format, const cv::Mat& texture) {
+  if (!is_model_format(format))
+    throw Error(ErrorKind::usage, "unknown model format \"" + std::string(format) + "\"");
+  if (stem.empty() || stem.find('/') != std::string::npos)
+    throw Error(ErrorKind::usage, "bad model file name \"" + stem + "\"");
+
+  const std::string fmt(format);
+  const fs::path model_path = dir / (stem + "." + fmt);
+  WrittenFiles written;
+  if (fmt == "om") {
+    write_owned(written, model_path, serialise(model, fmt, om_options(model)));
+  } else if (fmt == "ply") {
+    write_owned(written, model_path, serialise(model, fmt, ply_options(model)));
+  } else if (fmt == "stl") {
+    // Facet normals come from the geometry: STL has no use for our vertex attributes.
+    write_owned(written, model_path, serialise(model, fmt, Options::Binary));
+  } else {
+    const std::string png = png_bytes(texture);  // before any file exists: nothing to undo
+    write_owned(written, model_path, obj_text(model, stem));
+    write_owned(written, dir / (stem + ".mtl"), mtl_text(stem));
+    write_owned(written, dir / (stem + ".png"), png);
+  }
+  written.complete = true;
+  return written.paths;
+}
+
+Model read_model(const fs::path& path) {
+  const std::string ext = lowercase_extension(path);
+  if (!is_model_format(ext))
+    throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": not a model file");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw Error(ErrorKind::bad_input,
+                "cannot read " + path.string() + ": " + (ec ? ec.message() : "not a regular file"));
+
+  Model m;
+  m.request_vertex_colors();
+  m.request_vertex_texcoords2D();
+  m.request_vertex_normals();
+  m.request_face_normals();
+  Options opt = Options::VertexColor;
+  opt += Options::VertexTexCoord;
+  opt += Options::VertexNormal;
+  bool ok = false;
+  {
+    const QuietOpenMesh quiet;
+    ok = OpenMesh::IO::read_mesh(m, path.string(), opt);
+  }
+  if (!ok)
+    throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": not a valid ." + ext);
+
+  // Keep only what the file held, so has_vertex_colors() and friends tell the truth.
+  if (!opt.check(Options::VertexColor)) m.release_vertex_colors();
+  if (!opt.check(Options::VertexTexCoord)) m.release_vertex_texcoords2D();
+  if (opt.check(Options::VertexNormal)) {
+    m.update_face_normals();
+  } else {
+    m.update_normals();
+  }
+  return m;
+}
+
+}  // namespace shadescan

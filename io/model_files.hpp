@@ -1,0 +1,33 @@
+#pragma once
+// Writing and reading models. Formats are chosen by name: "om", "ply", "obj", "stl".
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "io/model.hpp"
+
+namespace shadescan {
+
+const std::vector<std::string>& model_formats();
+
+// The format named by a path's extension ("out/a.PLY" -> "ply"); throws Error(usage) if none.
+std::string format_of(const std::filesystem::path& path);
+
+// Writes `dir/stem.format`: .om binary with vertex colours, texcoords and normals; .ply binary
+// with colours; .obj with `stem.mtl` and the texture `stem.png` (from `texture`, BGR); .stl binary.
+// Returns every file written, the model file first. Nothing is printed on stderr. Files are
+// written in place and fsynced: callers that publish atomically pass a staging directory and
+// rename (commit_file). Throws
+// Error(io) when a file cannot be written (nothing is left behind then).
+std::vector<std::filesystem::path> write_model(const Model& model, const std::filesystem::path& dir,
+                                               const std::string& stem, std::string_view format,
+                                               const cv::Mat& texture);
+
+// Reads a model written by write_model (.om, .ply with what they hold; .obj and .stl positions).
+// Throws Error(bad_input) when the file cannot be read.
+Model read_model(const std::filesystem::path& path);
+
+}  // namespace shadescan

@@ -1,0 +1,19 @@
+#pragma once
+// PNG pictures: encoded once here for every writer (renders, previews, OBJ textures), and
+// written so that a reader never sees half of one.
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace shadescan {
+
+// The PNG bytes of an 8-bit BGR, BGRA or grey image. Throws Error(io) when it does not encode.
+std::string encode_png(const cv::Mat& image);
+
+// Encodes as PNG and writes it with the one atomic write (base/files.hpp). Throws Error(usage)
+// when the path does not end in .png, Error(io) when it cannot be written (and then leaves
+// nothing behind).
+void write_png(const std::filesystem::path& path, const cv::Mat& image);
+
+}  // namespace shadescan

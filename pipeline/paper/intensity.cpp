@@ -1,0 +1,65 @@
+#include "pipeline/paper/intensity.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "base/error.hpp"
+#include "pipeline/pixel_values.hpp"
+
+namespace shadescan {
+
+IntensityKind parse_intensity(std::string_view name) {
+  if (name == "value") return IntensityKind::value;
+  if (name == "gray") return IntensityKind::gray;
+  throw Error(ErrorKind::usage, "intensity '" + std::string(name) + "' is not 'value' or 'gray'");
+}
+
+std::vector<cv::Point> sample_pixels(const cv::Mat& mask, const std::vector<cv::Point2f>& points) {
+  constexpr int kSearch = 4;  // outline vertices sit on object pixels; others are within a pixel
+  std::vector<cv::Point> out;
+  out.reserve(points.size());
+  const cv::Rect frame(0, 0, mask.cols, mask.rows);
+  for (const auto& p : points) {
+    cv::Point q(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+    q.x = std::clamp(q.x, 0, mask.cols - 1);
+    q.y = std::clamp(q.y, 0, mask.rows - 1);
+    if (mask.at<unsigned char>(q) == 0) {
+      int best = kSearch * kSearch * 2 + 1;
+      cv::Point nearest = q;
+      for (int dy = -kSearch; dy <= kSearch; ++dy) {
+        for (int dx = -kSearch; dx <= kSearch; ++dx) {
+          const cv::Point c(q.x + dx, q.y + dy);
+          const int d = dx * dx + dy * dy;
+          if (d < best && frame.contains(c) && mask.at<unsigned char>(c) != 0) {
+            best = d;
+            nearest = c;
+          }
+        }
+      }
+      q = nearest;
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
+std::vector<double> sample_levels(const cv::Mat& bgr, const std::vector<cv::Point>& pixels,
+                                  IntensityKind kind, double depth_scale) {
+  std::vector<double> out;
+  out.reserve(pixels.size());
+  for (const auto& q : pixels) {
+    const auto& c = bgr.at<cv::Vec3b>(q);
+    const double i = kind == IntensityKind::value ? hsv_value(c) : rgb_gray(c);
+    out.push_back(std::round(i * depth_scale));
+  }
+  return out;
+}
+
+std::vector<cv::Vec3b> sample_colors(const cv::Mat& bgr, const std::vector<cv::Point>& pixels) {
+  std::vector<cv::Vec3b> out;
+  out.reserve(pixels.size());
+  for (const auto& q : pixels) out.push_back(bgr.at<cv::Vec3b>(q));
+  return out;
+}
+
+}  // namespace shadescan

@@ -1,0 +1,211 @@
+#include "pipeline/sfs/color_sfs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/pixel_values.hpp"
+#include "pipeline/sfs/albedo.hpp"
+#include "pipeline/sfs/eikonal.hpp"
+
+namespace shadescan {
+
+cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials& materials,
+                      const std::vector<double>& albedo, double min_shading) {
+  cv::Mat s(value.size(), CV_32F, cv::Scalar(1));
+  for (int y = 0; y < value.rows; ++y) {
+    const auto* v = value.ptr<float>(y);
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* l = materials.label.ptr<unsigned char>(y);
+    auto* out = s.ptr<float>(y);
+    for (int x = 0; x < value.cols; ++x) {
+      if (m[x] == 0) continue;
+      out[x] = static_cast<float>(std::clamp(v[x] / albedo[l[x]], min_shading, 1.0));
+    }
+  }
+  return s;
+}
+
+cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading) {
+  cv::Mat parts;
+  const int count = cv::connectedComponents(mask, parts, 4, CV_32S);
+  const int w = mask.cols, h = mask.rows;
+  // The object's border pixels: inside, with a 4-neighbour outside (or the frame's edge).
+  cv::Mat inner;
+  cv::erode(mask, inner, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const cv::Mat border = mask & ~inner;
+  cv::Mat inside_by;  // distance to the backdrop, px
+  cv::distanceTransform(mask, inside_by, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+
+  cv::Mat seeds = cv::Mat::zeros(mask.size(), CV_8U);
+  std::vector<char> has_rim(static_cast<std::size_t>(count), 0);
+  auto seed_outside = [&](int x, int y) {
+    const cv::Point around[] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+    bool any = false;
+    for (const cv::Point& q : around) {
+      if (q.x >= 0 && q.y >= 0 && q.x < w && q.y < h && mask.at<unsigned char>(q) == 0) {
+        seeds.at<unsigned char>(q) = 255;
+        any = true;
+      }
+    }
+    return any;
+  };
+  // Towards an occluding rim S falls like sqrt(distance to the contour), so a few px inside it is
+  // at least twice the border's; across a cliff (a cut face, a plate's edge) it hardly changes.
+  // The least S a few px in, near the pixel, tells the two apart even at a corner where a cliff
+  // meets a rim.
+  constexpr int kProbe = 3;
+  auto rises_inwards = [&](cv::Point p) {
+    const double here = shading.at<float>(p);
+    double least = 2;
+    for (int dy = -kProbe - 1; dy <= kProbe + 1; ++dy) {
+      for (int dx = -kProbe - 1; dx <= kProbe + 1; ++dx) {
+        const cv::Point q(p.x + dx, p.y + dy);
+        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
+        const float d = inside_by.at<float>(q);
+        if (d >= kProbe - 0.5f && d <= kProbe + 1.0f)
+          least = std::min(least, double(shading.at<float>(q)));
+      }
+    }
+    return least > 1.5 ? true : least >= 1.5 * here;  // > 1.5: too thin to probe, keep the rim
+  };
+  std::vector<cv::Point> edge;
+  cv::findNonZero(border, edge);
+  for (const cv::Point& p : edge) {
+    if (shading.at<float>(p) < rim_shading && rises_inwards(p) && seed_outside(p.x, p.y)) {
+      has_rim[static_cast<std::size_t>(parts.at<int>(p))] = 1;
+    }
+  }
+  for (const cv::Point& p : edge) {
+    if (has_rim[static_cast<std::size_t>(parts.at<int>(p))]) continue;
+    // A part that reaches the frame's edge with nothing outside has its edge pixels as seeds.
+    if (!seed_outside(p.x, p.y)) seeds.at<unsigned char>(p) = 255;
+  }
+  return seeds;
+}
+
+namespace {
+
+// A paint whose brightest pixels stay below ~20 of 255 levels has too few 8-bit levels for its
+// shading to mean anything (black or nearly): read as shading, its noise would be slopes of up to
+// 1 / sfs_min_shading. The same holds for any pixel that dark away from the silhouette: black
+// print on a white or grey object has the chromaticity of its ground, so it shares its paint.
+// Near the silhouette dark pixels are the rim itself, where S really is that low.
+constexpr double kUnreadableAlbedo = 0.08;
+constexpr float kUnreadableValue = 20.0f / 255;
+constexpr float kRimWidth = 3.0f;  // px of the grid
+
+// The shading of unreadable pixels is filled in from the readable object pixels around them, by
+// normalised convolution at growing scales (a weighted mean, so it stays within the readable
+// values): a black label on a vase follows the vase; an object that is black all over comes out
+// flat, having shown no shape.
+void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask,
+                     const Materials& materials, const std::vector<double>& albedo) {
+  cv::Mat inside_by;
+  cv::distanceTransform(mask, inside_by, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::Mat unreadable = cv::Mat::zeros(mask.size(), CV_8U);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* l = materials.label.ptr<unsigned char>(y);
+    const auto* v = value.ptr<float>(y);
+    const auto* d = inside_by.ptr<float>(y);
+    auto* u = unreadable.ptr<unsigned char>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (m[x] == 0) continue;
+      if (albedo[l[x]] < kUnreadableAlbedo || (v[x] < kUnreadableValue && d[x] > kRimWidth)) {
+        u[x] = 255;
+      }
+    }
+  }
+  if (cv::countNonZero(unreadable) == 0) return;
+  cv::Mat known;
+  cv::bitwise_and(mask, ~unreadable, known);
+  known.convertTo(known, CV_32F, 1.0 / 255);
+  const cv::Mat weighted = shading.mul(known);
+  cv::Mat todo = unreadable.clone();
+  for (double sigma = 2; sigma <= 32 && cv::countNonZero(todo) > 0; sigma *= 2) {
+    cv::Mat sum, weight;
+    cv::GaussianBlur(weighted, sum, {0, 0}, sigma);
+    cv::GaussianBlur(known, weight, {0, 0}, sigma);
+    const cv::Mat reached = todo & (weight > 1e-3);
+    cv::Mat mean = sum / cv::max(weight, 1e-6);
+    mean.copyTo(shading, reached);
+    todo.setTo(0, reached);
+  }
+  shading.setTo(1, todo);  // nothing readable within reach: flat
+}
+
+// Every f-th pixel, the middle one of each f x f cell: a lower-resolution camera, with no pixel
+// mixing the object with the backdrop, so that a rim stays as dark as at full resolution.
+cv::Mat subsample(const cv::Mat& image, int f) {
+  const cv::Size small((image.cols + f - 1) / f, (image.rows + f - 1) / f);
+  cv::Mat out(small, image.type());
+  const std::size_t bytes = image.elemSize();
+  for (int y = 0; y < small.height; ++y) {
+    const auto* src = image.ptr<unsigned char>(std::min(y * f + f / 2, image.rows - 1));
+    auto* dst = out.ptr<unsigned char>(y);
+    for (int x = 0; x < small.width; ++x) {
+      const int sx = std::min(x * f + f / 2, image.cols - 1);
+      std::copy_n(src + sx * bytes, bytes, dst + x * bytes);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const Params& params) {
+  const int f = params.sfs_downsample;
+  const cv::Mat bgr = f > 1 ? subsample(full_bgr, f) : full_bgr;
+  const cv::Mat mask = f > 1 ? subsample(full_mask, f) : full_mask;
+  ShadingDepth out;
+  MaterialOptions options;
+  options.max_materials = params.sfs_materials;
+  options.tolerance = params.sfs_chroma_tolerance;
+  options.samples = params.kmeans_samples;
+  options.seed = params.kmeans_seed;
+  out.materials = segment_materials(bgr, mask, options);
+  const cv::Mat value = value_image(bgr);
+  out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile);
+  out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
+  fill_unreadable(out.shading, value, mask, out.materials, out.albedo);
+  const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading);
+  if (params.sfs_smooth > 0) {
+    // Near S = 1 the slope sqrt(1/S^2 - 1) is infinitely sensitive to S: noise of 1 % on a flat
+    // face reads as slopes of 0.14. S, unlike V, is continuous across paint borders, so it is
+    // what is smoothed; the mask-normalised blur keeps the backdrop's S = 1 out of the rim.
+    cv::Mat inside, weighted, cover;
+    mask.convertTo(inside, CV_32F, 1.0 / 255);
+    cv::GaussianBlur(out.shading.mul(inside), weighted, {0, 0}, params.sfs_smooth / f);
+    cv::GaussianBlur(inside, cover, {0, 0}, params.sfs_smooth / f);
+    cv::Mat smoothed = weighted / cv::max(cover, 1e-6);
+    smoothed.copyTo(out.shading, mask);
+  }
+  cv::Mat speed(out.shading.size(), CV_32F);
+  for (int y = 0; y < speed.rows; ++y) {
+    const auto* s = out.shading.ptr<float>(y);
+    auto* v = speed.ptr<float>(y);
+    for (int x = 0; x < speed.cols; ++x) {
+      const double c = std::clamp(static_cast<double>(s[x]), params.sfs_min_shading, 1.0);
+      v[x] = static_cast<float>(std::sqrt(1.0 / (c * c) - 1.0));
+    }
+  }
+  out.depth = fast_marching(speed, mask, seeds, f);
+  return out;
+}
+
+double sample_depth(const cv::Mat& depth, cv::Point p, int downsample) {
+  const int f = std::max(1, downsample);
+  if (f == 1) return depth.at<float>(p);
+  // Grid point j sits on full-resolution pixel f j + f / 2 (see subsample).
+  const double gx = static_cast<double>(p.x - f / 2) / f, gy = static_cast<double>(p.y - f / 2) / f;
+  const int x0 = std::clamp(static_cast<int>(std::floor(gx)), 0, depth.cols - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor(gy)), 0, depth.rows - 1);
+  const int x1 = std::min(x0 + 1, depth.cols - 1), y1 = std::min(y0 + 1, depth.rows - 1);
+  const double tx = std::clamp(gx - x0, 0.0, 1.0), ty = std::clamp(gy - y0, 0.0, 1.0);
+  const double top = (1 - tx) * depth.at<float>(y0, x0) + tx * depth.at<float>(y0, x1);
+  const double bottom = (1 - tx) * depth.at<float>(y1, x0) + tx * depth.at<float>(y1, x1);
+  return (1 - ty) * top + ty * bottom;
+}
+
+}  // namespace shadescan

@@ -1,0 +1,44 @@
+#pragma once
+// The `color-sfs` mode's shape from shading: paints from chromaticity, albedo per paint, shading
+// S = V / albedo, and the surface from |grad z| = sqrt(1 / S^2 - 1), the Lambertian law with the
+// light at the camera (Sintunata & Aoki's assumptions), solved by fast marching from the
+// silhouette with z = 0 on the contour.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "pipeline/params.hpp"
+#include "pipeline/sfs/materials.hpp"
+
+namespace shadescan {
+
+struct ShadingDepth {
+  cv::Mat depth;    // CV_32F, px (the unit of x and y: the model comes out in true proportion)
+  cv::Mat shading;  // CV_32F, S in [sfs_min_shading, 1] inside the mask, 1 outside
+  Materials materials;
+  std::vector<double> albedo;  // per material, V units
+};
+
+// S = V / albedo(label), clamped to [min_shading, 1]: a black pixel gets the steepest slope
+// allowed rather than an infinite one, an over-bright one lies flat.
+cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials& materials,
+                      const std::vector<double>& albedo, double min_shading);
+
+// Where the silhouette is an occluding rim, the surface turns away from the light: S at the rim
+// pixel is low (below rim_shading) and rises like the square root of the distance inwards (at
+// least 1.5 times higher 3 px in). There z = 0 holds, and the backdrop pixel beyond is a seed.
+// Elsewhere the object ends in a cliff of unknown height (a plate's edge, a vase cut off at its
+// mouth): no seed, so that no false z = 0 is propagated inwards. A connected part of the mask
+// with no rim at all (a plate) is seeded all round, fixing its free offset.
+cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading);
+
+// A paint too dark for 8-bit shading (albedo < 0.08), and any pixel below 20 of 255 more than
+// 3 px inside the silhouette, takes the shading of its surroundings.
+// The whole solve on bgr (CV_8UC3) inside mask, on every params.sfs_downsample-th pixel (the
+// middle one of each cell, not an average: averaging would mix a rim with the backdrop).
+ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params);
+
+// Bilinear sample of a grid depth map at pixel p of the full-resolution image.
+double sample_depth(const cv::Mat& depth, cv::Point p, int downsample);
+
+}  // namespace shadescan

@@ -1,0 +1,2 @@
+# The base layer: files, text, union-find, hashing.
+shadescan_add_tests(base shadescan_base)

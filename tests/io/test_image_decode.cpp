@@ -1,0 +1,356 @@
+// Safe image decoding: header parsers on bytes from real encoders, the size bound applied before
+// decoding, truncation, non-images and non-regular files refused with bad_input.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "base/error.hpp"
+#include "io/image_decode.hpp"
+#include "support/error_kind.hpp"
+
+namespace shadescan {
+namespace {
+
+namespace fs = std::filesystem;
+using Bytes = std::vector<unsigned char>;
+
+constexpr std::int64_t limit = 50'000'000;
+
+// A width and height that differ and are not multiples of 8, so a swapped or rounded field shows.
+constexpr int W = 37;
+constexpr int H = 23;
+
+// With `type` CV_8UC4 the result is translucent.
+cv::Mat gradient(int type = CV_8UC3) {
+  cv::Mat m(H, W, CV_8UC3);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) m.at<cv::Vec3b>(y, x) = cv::Vec3b(x * 6, y * 10, 200);
+  if (type == CV_8UC3) return m;
+  cv::Mat out;
+  cv::cvtColor(m, out, cv::COLOR_BGR2BGRA);
+  out.forEach<cv::Vec4b>(
+      [](cv::Vec4b& p, const int*) { p[3] = 128; });  // real alpha, kept by codecs
+  return out;
+}
+
+Bytes encode(const std::string& ext, const cv::Mat& m, const std::vector<int>& params = {}) {
+  Bytes b;
+  EXPECT_TRUE(cv::imencode(ext, m, b, params)) << ext;
+  return b;
+}
+
+void expect_header(const Bytes& b, const std::string& format, int w, int h) {
+  const ImageHeader hd = read_image_header(b);
+  EXPECT_EQ(hd.format, format);
+  EXPECT_EQ(hd.width, w);
+  EXPECT_EQ(hd.height, h);
+}
+
+void put_be16(Bytes& b, unsigned v) {
+  b.push_back(static_cast<unsigned char>(v >> 8));
+  b.push_back(static_cast<unsigned char>(v));
+}
+void put_be32(Bytes& b, unsigned v) {
+  put_be16(b, v >> 16);
+  put_be16(b, v & 0xFFFF);
+}
+
+class ImageFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string tmpl = (fs::temp_directory_path() / "shadescan-image-io-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    dir = tmpl;
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path write(const std::string& name, const Bytes& b) {
+    const fs::path p = dir / name;
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    return p;
+  }
+  fs::path dir;
+};
+
+TEST(ImageHeader, PngFromEncoder) { expect_header(encode(".png", gradient()), "png", W, H); }
+
+TEST(ImageHeader, JpegBaselineAndProgressive) {
+  expect_header(encode(".jpg", gradient()), "jpeg", W, H);
+  // Progressive JPEG puts its size in SOF2 after the DHT/DQT segments of the first scan set.
+  expect_header(encode(".jpg", gradient(), {cv::IMWRITE_JPEG_PROGRESSIVE, 1}), "jpeg", W, H);
+}
+
+TEST(ImageHeader, Bmp) { expect_header(encode(".bmp", gradient()), "bmp", W, H); }
+
+TEST(ImageHeader, PnmBinaryAndPlain) {
+  expect_header(encode(".ppm", gradient()), "pnm", W, H);
+  cv::Mat grey(H, W, CV_8UC1, cv::Scalar(9));
+  expect_header(encode(".pgm", grey), "pnm", W, H);
+  expect_header(encode(".pgm", grey, {cv::IMWRITE_PXM_BINARY, 0}), "pnm", W, H);  // P2
+}
+
+TEST(ImageHeader, PnmWithComments) {
+  const std::string text = "P6\n# made by hand\n  37 # width\n23\n# maxval next\n255\n";
+  Bytes b(text.begin(), text.end());
+  b.resize(b.size() + W * H * 3, 0x40);
+  expect_header(b, "pnm", W, H);
+  // And OpenCV agrees the header ends where we think: the raster decodes.
+  const cv::Mat m = decode_image(b, limit);
+  ASSERT_EQ(m.size(), cv::Size(W, H));
+  EXPECT_EQ(m.at<cv::Vec3b>(5, 5), cv::Vec3b(0x40, 0x40, 0x40));
+}
+
+TEST(ImageHeader, TiffLittleEndianFromEncoder) {
+  expect_header(encode(".tiff", gradient()), "tiff", W, H);
+}
+
+TEST(ImageHeader, TiffBigEndianShortAndLong) {
+  // "MM", IFD at 8 with two entries: ImageWidth as SHORT, ImageLength as LONG.
+  Bytes b = {'M', 'M', 0, 42};
+  put_be32(b, 8);
+  put_be16(b, 2);
+  put_be16(b, 256), put_be16(b, 3), put_be32(b, 1), put_be16(b, 1234), put_be16(b, 0);
+  put_be16(b, 257), put_be16(b, 4), put_be32(b, 1), put_be32(b, 70000);
+  put_be32(b, 0);
+  expect_header(b, "tiff", 1234, 70000);
+}
+
+TEST(ImageHeader, WebpLossyLosslessExtended) {
+  expect_header(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 80}), "webp", W, H);
+  // Quality above 100 selects lossless (VP8L); lossy with alpha writes VP8X (libwebp).
+  expect_header(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 101}), "webp", W, H);
+  expect_header(encode(".webp", gradient(CV_8UC4), {cv::IMWRITE_WEBP_QUALITY, 80}), "webp", W, H);
+}
+
+TEST(ImageHeader, WebpChunkKindsAreAllCovered) {
+  const auto chunk = [](const Bytes& b) { return std::string(b.begin() + 12, b.begin() + 16); };
+  EXPECT_EQ(chunk(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 80})), "VP8 ");
+  EXPECT_EQ(chunk(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 101})), "VP8L");
+  EXPECT_EQ(chunk(encode(".webp", gradient(CV_8UC4), {cv::IMWRITE_WEBP_QUALITY, 80})), "VP8X");
+}
+
+TEST(ImageHeader, NonImagesAreBadInput) {
+  const std::string text = "hello, this is not an image\n";
+  std::mt19937 rng(7);
+  Bytes noise(4096);
+  for (auto& c : noise) c = static_cast<unsigned char>(rng());
+  noise[0] = 0x13;  // keep the noise from starting with a real signature by chance
+  for (const Bytes& b : {Bytes{}, Bytes(text.begin(), text.end()), Bytes(1000, 0), noise}) {
+    std::string msg;
+    EXPECT_EQ(test::thrown_kind([&] { read_image_header(b); }, &msg), ErrorKind::bad_input);
+    EXPECT_NE(msg.find("not an image"), std::string::npos) << msg;
+  }
+}
+
+TEST(ImageHeader, SignatureWithCutHeaderIsBadInput) {
+  const Bytes png = encode(".png", gradient());
+  const Bytes jpg = encode(".jpg", gradient());
+  for (const Bytes& whole : {png, jpg}) {
+    const Bytes head(whole.begin(), whole.begin() + 10);
+    EXPECT_EQ(test::thrown_kind([&] { read_image_header(head); }), ErrorKind::bad_input);
+  }
+}
+
+// A valid signature and IHDR claiming 10000 x 6000, with no pixel data behind it: if anything
+// tried to decode it, the error would be about the missing data, not about the size.
+Bytes huge_png_header() {
+  Bytes b = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  put_be32(b, 13);
+  for (char c : std::string("IHDR")) b.push_back(static_cast<unsigned char>(c));
+  put_be32(b, 10000);
+  put_be32(b, 6000);
+  for (unsigned char c : {8, 2, 0, 0, 0}) b.push_back(c);  // 8-bit RGB
+  put_be32(b, 0);                                          // CRC, never checked by the header
+  return b;
+}
+
+TEST(DecodeImage, SixtyMegapixelsRefusedFromTheHeader) {
+  const Bytes b = huge_png_header();
+  expect_header(b, "png", 10000, 6000);
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(b, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("10000x6000"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("60000000"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("50000000"), std::string::npos) << msg;
+}
+
+TEST(DecodeImage, LimitIsInclusive) {
+  const Bytes b = encode(".png", gradient());
+  EXPECT_EQ(decode_image(b, W * H).size(), cv::Size(W, H));
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(b, W * H - 1); }), ErrorKind::bad_input);
+}
+
+TEST(DecodeImage, TruncatedFilesRefused) {
+  for (const std::string ext : {".png", ".jpg", ".bmp", ".ppm", ".webp"}) {
+    const Bytes whole = encode(ext, gradient());
+    ASSERT_EQ(decode_image(whole, limit).size(), cv::Size(W, H)) << ext;
+    const Bytes half(whole.begin(), whole.begin() + static_cast<long>(whole.size() / 2));
+    std::string msg;
+    EXPECT_EQ(test::thrown_kind([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input)
+        << ext;
+    EXPECT_NE(msg.find("truncated"), std::string::npos) << ext << ": " << msg;
+  }
+}
+
+// An uncompressed 8-bit grey TIFF with its IFD first and the strip after it, as cameras write
+// them (OpenCV puts the IFD last, so cutting its files only ever cuts the header).
+Bytes tiff_grey(int w, int h, unsigned char value) {
+  Bytes b = {'I', 'I', 42, 0, 8, 0, 0, 0};
+  const auto le16 = [&](unsigned v) {
+    b.push_back(static_cast<unsigned char>(v));
+    b.push_back(static_cast<unsigned char>(v >> 8));
+  };
+  const auto le32 = [&](unsigned v) { le16(v & 0xFFFF), le16(v >> 16); };
+  const unsigned entries = 9, data = 8 + 2 + entries * 12 + 4;
+  const auto entry = [&](unsigned tag, unsigned type, unsigned value) {
+    le16(tag), le16(type), le32(1);
+    type == 3 ? (le16(value), le16(0)) : le32(value);
+  };
+  le16(entries);
+  entry(256, 3, w);                             // ImageWidth
+  entry(257, 3, h);                             // ImageLength
+  entry(258, 3, 8);                             // BitsPerSample
+  entry(259, 3, 1);                             // Compression: none
+  entry(262, 3, 1);                             // PhotometricInterpretation: black is zero
+  entry(273, 4, data);                          // StripOffsets
+  entry(277, 3, 1);                             // SamplesPerPixel
+  entry(278, 3, h);                             // RowsPerStrip: one strip
+  entry(279, 4, static_cast<unsigned>(w * h));  // StripByteCounts
+  le32(0);                                      // no next IFD
+  b.resize(data + static_cast<std::size_t>(w * h), value);
+  return b;
+}
+
+TEST(DecodeImage, TiffWithMissingStripRefused) {
+  const Bytes whole = tiff_grey(W, H, 99);
+  const cv::Mat m = decode_image(whole, limit);  // the hand-made file is valid
+  ASSERT_EQ(m.size(), cv::Size(W, H));
+  EXPECT_EQ(m.at<cv::Vec3b>(7, 7), cv::Vec3b(99, 99, 99));
+  const Bytes half(whole.begin(), whole.end() - W * H / 2);
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+}
+
+TEST(DecodeImage, PngMissingOnlyIendRefused) {
+  Bytes b = encode(".png", gradient());
+  b.resize(b.size() - 12);  // IEND is the last 12 bytes: every data chunk is still complete
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(b, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("IEND"), std::string::npos) << msg;
+}
+
+TEST(DecodeImage, JpegWithZeroPaddingAccepted) {
+  Bytes b = encode(".jpg", gradient());
+  b.resize(b.size() + 64, 0);
+  EXPECT_EQ(decode_image(b, limit).size(), cv::Size(W, H));
+}
+
+TEST(DecodeImage, SixteenBitPngBecomesEightBitBgr) {
+  cv::Mat m(H, W, CV_16UC3, cv::Scalar(0x1000, 0x8000, 0xFFFF));
+  const cv::Mat out = decode_image(encode(".png", m), limit);
+  ASSERT_EQ(out.type(), CV_8UC3);
+  const cv::Vec3b p = out.at<cv::Vec3b>(3, 4);
+  EXPECT_EQ(p, cv::Vec3b(0x10, 0x80, 0xFF));
+}
+
+TEST(DecodeImage, GreyAndBgraPngBecomeBgr) {
+  const cv::Mat grey(H, W, CV_8UC1, cv::Scalar(77));
+  const cv::Mat g = decode_image(encode(".png", grey), limit);
+  ASSERT_EQ(g.type(), CV_8UC3);
+  EXPECT_EQ(g.at<cv::Vec3b>(10, 10), cv::Vec3b(77, 77, 77));
+
+  const cv::Mat bgra(H, W, CV_8UC4, cv::Scalar(10, 20, 30, 128));
+  const cv::Mat c = decode_image(encode(".png", bgra), limit);
+  ASSERT_EQ(c.type(), CV_8UC3);
+  EXPECT_EQ(c.at<cv::Vec3b>(10, 10), cv::Vec3b(10, 20, 30));
+}
+
+TEST(DecodeImage, PngPixelsRoundTrip) {
+  const cv::Mat in = gradient();
+  const cv::Mat out = decode_image(encode(".png", in), limit);
+  EXPECT_EQ(cv::norm(in, out, cv::NORM_INF), 0.0);
+}
+
+TEST_F(ImageFile, LoadImageReadsAFile) {
+  const fs::path p = write("a.png", encode(".png", gradient()));
+  const cv::Mat m = load_image(p, limit);
+  EXPECT_EQ(m.size(), cv::Size(W, H));
+  EXPECT_EQ(m.type(), CV_8UC3);
+}
+
+TEST_F(ImageFile, BadFilesAreBadInputNamingThePath) {
+  const std::string text = "just some text\n";
+  const std::vector<fs::path> bad = {
+      write("empty.png", {}),
+      write("text.png", Bytes(text.begin(), text.end())),
+      write("zeros.png", Bytes(512, 0)),
+      write("half.png",
+            [] {
+              Bytes b = encode(".png", gradient());
+              b.resize(b.size() / 2);
+              return b;
+            }()),
+      dir / "missing.png",
+      dir,  // a directory
+  };
+  for (const fs::path& p : bad) {
+    std::string msg;
+    EXPECT_EQ(test::thrown_kind([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input) << p;
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+  }
+}
+
+TEST_F(ImageFile, FifoRefusedWithoutBlocking) {
+  const fs::path p = dir / "frame.png";
+  ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0);
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("fifo"), std::string::npos) << msg;
+}
+
+TEST_F(ImageFile, DeviceRefused) {
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { load_image("/dev/null", limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("device"), std::string::npos) << msg;
+}
+
+TEST_F(ImageFile, HugeFileRefusedUnread) {
+  // A sparse file: its size is over 1 GiB but it costs no disk and, unread, no time.
+  const fs::path p = write("huge.png", encode(".png", gradient()));
+  fs::resize_file(p, (std::uintmax_t{1} << 30) + 1);
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { load_image(p, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("limit"), std::string::npos) << msg;
+}
+
+TEST_F(ImageFile, LoadMaskIsOneChannelBinary) {
+  cv::Mat grey(H, W, CV_8UC1, cv::Scalar(0));
+  grey(cv::Rect(0, 0, 10, H)).setTo(200);
+  grey(cv::Rect(10, 0, 10, H)).setTo(50);  // dark grey, e.g. JPEG ringing: not object
+  const cv::Mat mask = load_mask(write("m.png", encode(".png", grey)), limit);
+  ASSERT_EQ(mask.type(), CV_8UC1);
+  EXPECT_EQ(mask.at<unsigned char>(5, 5), 255);
+  EXPECT_EQ(mask.at<unsigned char>(5, 15), 0);
+  EXPECT_EQ(mask.at<unsigned char>(5, 30), 0);
+  EXPECT_EQ(cv::countNonZero(mask), 10 * H);
+
+  // A colour mask (white object on black) works as well.
+  cv::Mat colour(H, W, CV_8UC3, cv::Scalar(0, 0, 0));
+  colour(cv::Rect(5, 5, 4, 4)).setTo(cv::Scalar(255, 255, 255));
+  EXPECT_EQ(cv::countNonZero(load_mask(write("c.png", encode(".png", colour)), limit)), 16);
+}
+
+}  // namespace
+}  // namespace shadescan

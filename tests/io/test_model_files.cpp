@@ -1,0 +1,255 @@
+// Model writers and readers on a hand-made two-triangle model: files, round trips, a quiet
+// stderr, and nothing left behind when a write fails.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "base/error.hpp"
+#include "io/model_files.hpp"
+#include "support/error_kind.hpp"
+
+namespace shadescan {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A 4 x 2 unit quad split into two counter-clockwise triangles (seen from +z), every vertex
+// with its own colour, texcoord and a normal, as build_model makes them.
+Model two_triangles() {
+  Model m;
+  m.request_vertex_colors();
+  m.request_vertex_texcoords2D();
+  m.request_vertex_normals();
+  m.request_face_normals();
+  const Model::Point p[4] = {{0, 0, 1}, {4, 0, 2}, {4, 2, 3}, {0, 2, 4}};
+  const Model::Color c[4] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {10, 20, 30}};
+  const Model::TexCoord2D t[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  std::vector<Model::VertexHandle> v;
+  for (int i = 0; i < 4; ++i) {
+    v.push_back(m.add_vertex(p[i]));
+    m.set_color(v.back(), c[i]);
+    m.set_texcoord2D(v.back(), t[i]);
+  }
+  m.add_face(v[0], v[1], v[2]);
+  m.add_face(v[0], v[2], v[3]);
+  m.update_normals();
+  return m;
+}
+
+cv::Mat texture() { return cv::Mat(20, 40, CV_8UC3, cv::Scalar(30, 60, 90)); }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Redirects fd 2 into a temporary file for its lifetime; `text()` returns what was written.
+class CapturedStderr {
+ public:
+  CapturedStderr() : file_(std::tmpfile()), saved_(::dup(2)) {
+    std::fflush(stderr);
+    ::dup2(::fileno(file_), 2);
+  }
+  ~CapturedStderr() {
+    restore();
+    std::fclose(file_);
+  }
+  std::string text() {
+    restore();
+    std::rewind(file_);
+    std::string s;
+    for (int c; (c = std::fgetc(file_)) != EOF;) s += static_cast<char>(c);
+    return s;
+  }
+
+ private:
+  void restore() {
+    if (saved_ < 0) return;
+    std::cerr.flush();
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    saved_ = -1;
+  }
+  std::FILE* file_;
+  int saved_;
+};
+
+class ModelIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string tmpl = (fs::temp_directory_path() / "shadescan-model-io-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    dir = tmpl;
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::vector<fs::path> files_in_dir() const {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path());
+    return out;
+  }
+  fs::path dir;
+  Model model = two_triangles();
+};
+
+TEST(ModelFormats, ListAndExtensions) {
+  EXPECT_EQ(model_formats(), (std::vector<std::string>{"om", "ply", "obj", "stl"}));
+  EXPECT_EQ(format_of("out/a.PLY"), "ply");
+  EXPECT_EQ(format_of("m.om"), "om");
+  EXPECT_EQ(format_of("/x/y.Obj"), "obj");
+  EXPECT_EQ(format_of("s.stl"), "stl");
+  for (const char* bad : {"model.txt", "model", "dir.om/", "a.om.gz"}) {
+    std::string msg;
+    EXPECT_EQ(test::thrown_kind([&] { format_of(bad); }, &msg), ErrorKind::usage) << bad;
+    EXPECT_NE(msg.find(bad), std::string::npos) << msg;
+  }
+}
+
+TEST_F(ModelIo, EachFormatWritesNonEmptyFilesModelFirst) {
+  for (const std::string& f : model_formats()) {
+    const auto files = write_model(model, dir, "m", f, texture());
+    ASSERT_FALSE(files.empty()) << f;
+    EXPECT_EQ(files.front(), dir / ("m." + f));
+    for (const auto& p : files) {
+      EXPECT_TRUE(fs::is_regular_file(p)) << p;
+      EXPECT_GT(fs::file_size(p), 0u) << p;
+    }
+    EXPECT_EQ(files.size(), f == "obj" ? 3u : 1u) << f;
+  }
+  EXPECT_EQ(files_in_dir().size(), 6u);  // om, ply, stl, obj + mtl + png
+}
+
+TEST_F(ModelIo, OmRoundTripKeepsEverything) {
+  write_model(model, dir, "m", "om", {});
+  const Model back = read_model(dir / "m.om");
+  ASSERT_EQ(back.n_vertices(), 4u);
+  ASSERT_EQ(back.n_faces(), 2u);
+  ASSERT_TRUE(back.has_vertex_colors());
+  ASSERT_TRUE(back.has_vertex_texcoords2D());
+  ASSERT_TRUE(back.has_vertex_normals());
+  for (const auto v : model.vertices()) {
+    const auto w = back.vertex_handle(static_cast<unsigned>(v.idx()));
+    EXPECT_EQ(back.point(w), model.point(v));
+    EXPECT_EQ(back.color(w), model.color(v));
+    EXPECT_EQ(back.texcoord2D(w), model.texcoord2D(v));
+    EXPECT_NEAR((back.normal(w) - model.normal(v)).norm(), 0.0f, 1e-6f);
+  }
+}
+
+TEST_F(ModelIo, PlyRoundTripKeepsCountsAndColours) {
+  write_model(model, dir, "m", "ply", {});
+  EXPECT_NE(slurp(dir / "m.ply").find("format binary_little_endian"), std::string::npos);
+  const Model back = read_model(dir / "m.ply");
+  ASSERT_EQ(back.n_vertices(), 4u);
+  ASSERT_EQ(back.n_faces(), 2u);
+  ASSERT_TRUE(back.has_vertex_colors());
+  for (const auto v : model.vertices()) {
+    const auto w = back.vertex_handle(static_cast<unsigned>(v.idx()));
+    EXPECT_EQ(back.point(w), model.point(v));
+    EXPECT_EQ(back.color(w), model.color(v));
+  }
+}
+
+TEST_F(ModelIo, ObjReferencesItsMaterialAndTexture) {
+  const auto files = write_model(model, dir, "scan", "obj", texture());
+  ASSERT_EQ(files, (std::vector<fs::path>{dir / "scan.obj", dir / "scan.mtl", dir / "scan.png"}));
+  const std::string obj = slurp(dir / "scan.obj");
+  EXPECT_NE(obj.find("mtllib scan.mtl\n"), std::string::npos);
+  EXPECT_NE(obj.find("usemtl scan\n"), std::string::npos);
+  EXPECT_NE(obj.find("vt 1 1\n"), std::string::npos);
+  EXPECT_NE(obj.find("vn "), std::string::npos);
+  EXPECT_NE(obj.find("v 4 2 3\n"), std::string::npos);
+  EXPECT_NE(obj.find("f 1/1/1 2/2/2 3/3/3\n"), std::string::npos);
+  EXPECT_NE(obj.find("f 1/1/1 3/3/3 4/4/4\n"), std::string::npos);
+  const std::string mtl = slurp(dir / "scan.mtl");
+  EXPECT_NE(mtl.find("newmtl scan\n"), std::string::npos);
+  EXPECT_NE(mtl.find("map_Kd scan.png\n"), std::string::npos);
+  const cv::Mat png = cv::imread((dir / "scan.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.size(), texture().size());
+  EXPECT_EQ(png.at<cv::Vec3b>(3, 3), cv::Vec3b(30, 60, 90));
+
+  const Model back = read_model(dir / "scan.obj");
+  EXPECT_EQ(back.n_vertices(), 4u);
+  EXPECT_EQ(back.n_faces(), 2u);
+  EXPECT_EQ(back.point(back.vertex_handle(2)), Model::Point(4, 2, 3));
+}
+
+TEST_F(ModelIo, StlIsBinaryWithTwoFacets) {
+  write_model(model, dir, "m", "stl", {});
+  // Binary STL: 80-byte header, facet count, 50 bytes per facet.
+  EXPECT_EQ(fs::file_size(dir / "m.stl"), 80u + 4u + 2u * 50u);
+  const Model back = read_model(dir / "m.stl");
+  EXPECT_EQ(back.n_faces(), 2u);
+  EXPECT_EQ(back.n_vertices(), 4u);
+}
+
+TEST_F(ModelIo, StderrStaysEmpty) {
+  CapturedStderr err;
+  for (int round = 0; round < 2; ++round) {  // OpenMesh's log switch was seen to last one write
+    for (const std::string& f : model_formats()) {
+      const std::string stem = round == 0 ? "first" : "second";
+      write_model(model, dir, stem, f, texture());
+      read_model(dir / (stem + "." + f));
+    }
+  }
+  EXPECT_EQ(err.text(), "");
+}
+
+TEST_F(ModelIo, MissingDirectoryIsIoErrorAndWritesNothing) {
+  for (const std::string& f : model_formats()) {
+    std::string msg;
+    EXPECT_EQ(
+        test::thrown_kind([&] { write_model(model, dir / "absent", "m", f, texture()); }, &msg),
+        ErrorKind::io);
+    EXPECT_NE(msg.find((dir / "absent").string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
+  }
+  EXPECT_TRUE(files_in_dir().empty());
+}
+
+TEST_F(ModelIo, FailureAfterTheFirstFileRemovesWhatWasWritten) {
+  // The .mtl cannot be created (a directory holds its name) after the .obj was written.
+  fs::create_directory(dir / "m.mtl");
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "m", "obj", texture()); }, &msg),
+            ErrorKind::io);
+  EXPECT_NE(msg.find("m.mtl"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(dir / "m.obj"));
+  EXPECT_FALSE(fs::exists(dir / "m.png"));
+  EXPECT_EQ(files_in_dir(), std::vector<fs::path>{dir / "m.mtl"});  // not ours: left alone
+}
+
+TEST_F(ModelIo, BadArgumentsAreUsageErrors) {
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "m", "vrml", texture()); }),
+            ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "", "om", texture()); }),
+            ErrorKind::usage);
+  EXPECT_EQ(test::thrown_kind([&] { write_model(model, dir, "m", "obj", cv::Mat()); }),
+            ErrorKind::usage);
+  EXPECT_TRUE(files_in_dir().empty());
+}
+
+TEST_F(ModelIo, UnreadableModelsAreBadInput) {
+  std::ofstream(dir / "junk.om") << "this is not an OpenMesh file";
+  std::ofstream(dir / "junk.ply") << "ply\nformat nonsense\n";
+  fs::create_directory(dir / "folder.om");
+  for (const fs::path& p : {dir / "junk.om", dir / "junk.ply", dir / "folder.om", dir / "absent.om",
+                            dir / "notes.txt"}) {
+    std::string msg;
+    EXPECT_EQ(test::thrown_kind([&] { read_model(p); }, &msg), ErrorKind::bad_input) << p;
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+}  // namespace shadescan
