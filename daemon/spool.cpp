@@ -18,6 +18,13 @@ namespace fs = std::filesystem;
 // "<id>.<format>" and "<id>.json": IDs hold no dot, so the stem before the first dot is the ID.
 std::string id_of(const std::string& file_name) { return file_name.substr(0, file_name.find('.')); }
 
+// Every record and status.json is written through this. JSON text is UTF-8, but inbox names (and
+// the error messages naming them) are whatever bytes a writer chose: an invalid sequence becomes
+// U+FFFD instead of an exception that would stop the daemon on every restart.
+std::string json_text(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 }  // namespace
 
 Spool::Spool(fs::path root) : root_(std::move(root)) {
@@ -75,7 +82,7 @@ void Spool::publish(const FrameResult& result, const std::vector<std::string>& f
     for (const fs::path& f : staged) files.push_back(f.filename().string());
     record["files"] = files;
     // write_model fsynced the model files; the record is staged the same way.
-    StagedFile staged_record(out() / (id + ".json"), record.dump(2) + "\n", stage);
+    StagedFile staged_record(out() / (id + ".json"), json_text(record), stage);
 
     // A record left from an earlier publish of this ID must not outlive the files it names.
     if (ids_.contains(id)) {
@@ -103,7 +110,7 @@ void Spool::write_failure(const std::string& name, const FrameResult& result) {
   // A name near NAME_MAX (255) has no room for ".json": shorten the record's name, not refuse it,
   // or one input would block the spool for good. The record keeps the full name in "input".
   const std::string stem = name.size() > 240 ? name.substr(0, 240) : name;
-  write_file_atomic(failed() / (stem + ".json"), record_json(result).dump(2) + "\n", tmp());
+  write_file_atomic(failed() / (stem + ".json"), json_text(record_json(result)), tmp());
 }
 
 void Spool::retain(int keep) {
@@ -119,7 +126,7 @@ void Spool::retain(int keep) {
 }
 
 void Spool::write_status(const nlohmann::json& status) {
-  write_file_atomic(root_ / "status.json", status.dump(2) + "\n", tmp());
+  write_file_atomic(root_ / "status.json", json_text(status), tmp());
 }
 
 }  // namespace shadescan

@@ -188,6 +188,9 @@ PlanarMesh triangulate(const VertexSet& vertices) {
     const int ua = unique_of[a], ub = unique_of[b];
     if (ua != ub) cdt.insert_constraint(handle[ua], handle[ub]);
   }
+  // Fewer than three points, or all on one line (a speck of a few pixels simplifies to that):
+  // the triangulation has no faces, and its infinite "face" has no neighbours to walk.
+  if (cdt.dimension() < 2) return {};
   mark_domains(cdt);
 
   // Number only the vertices of inside faces, so that every output point is used by a face.

@@ -209,6 +209,40 @@ TEST(Shadescand, WatchPublishesGoodInputsAndQuarantinesTheRest) {
   EXPECT_EQ(status["frames_failed"], 4);
 }
 
+// An inbox writer can choose any bytes as a name: a name that is not UTF-8 once made the record's
+// JSON throw, and the daemon died on it at every restart.
+TEST(Shadescand, NonUtf8InputNamesAreQuarantinedAndTheDaemonGoesOn) {
+  TempDir dir;
+  const fs::path inbox = dir / "spool" / "inbox", spool = dir / "spool";
+  fs::create_directories(inbox);
+  write_text(inbox / "bad\xff.png", "junk, not an image");
+  write_disc(inbox / "good\xfe\xfd.png", 1);
+  write_text(dir / "cfg.toml", watch_config(inbox, spool, "delete"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_TRUE(daemon.started());
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return names(spool / "out", ".json").size() == 1 &&
+               names(spool / "failed", ".json").size() == 1;
+      },
+      30s))
+      << daemon.log();
+  drop_into(inbox, "after.png", 2);
+  ASSERT_TRUE(wait_until([&] { return names(spool / "out", ".json").size() == 2; }, 30s))
+      << daemon.log();
+  daemon.signal(SIGTERM);
+  const std::optional<int> code = daemon.wait(10s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 0) << daemon.log();
+  EXPECT_TRUE(fs::exists(spool / "failed" / "bad\xff.png"));
+  const nlohmann::json why = read_json(spool / "failed" / "bad\xff.png.json");
+  EXPECT_EQ(why["error_kind"], "bad_input");
+  EXPECT_EQ(why["input"], "bad\xef\xbf\xbd.png");  // U+FFFD stands for the byte 0xFF
+  const nlohmann::json status = read_json(spool / "status.json");
+  EXPECT_EQ(status["frames_published"], 2);
+  EXPECT_EQ(status["frames_failed"], 1);
+}
+
 TEST(Shadescand, SigtermMidStreamExitsZeroPromptlyWithNoPartialFiles) {
   TempDir dir;
   fs::create_directory(dir / "frames");

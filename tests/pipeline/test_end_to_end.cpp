@@ -129,5 +129,38 @@ TEST(EndToEnd, BlankImageHasNoObject) {
   }
 }
 
+// Dust on an empty backdrop: specks of 1 to 8 px and thin scratches, in every mode, end as
+// no_object (or a model), never as a crash. A 5x5 speck once gave a flat triangulation whose
+// domain walk dereferenced NULL.
+TEST(EndToEnd, DustOnTheBackdropIsNoObjectOrAModelNeverACrash) {
+  std::vector<cv::Mat> frames;
+  for (int size = 1; size <= 8; ++size) {
+    cv::Mat f(480, 640, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::rectangle(f, cv::Rect(300, 200, size, size), cv::Scalar(20, 20, 20), cv::FILLED);
+    frames.push_back(f);
+  }
+  for (const cv::Rect line :
+       {cv::Rect(100, 240, 400, 1), cv::Rect(320, 50, 1, 300), cv::Rect(100, 240, 400, 2)}) {
+    cv::Mat f(480, 640, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::rectangle(f, line, cv::Scalar(0, 0, 0), cv::FILLED);
+    frames.push_back(f);
+  }
+  int no_object = 0;
+  for (const std::string& mode : mode_names()) {
+    Params p;
+    p.mode = mode;
+    for (const cv::Mat& f : frames) {
+      try {
+        const Reconstruction r = reconstruct(f, p, {});
+        EXPECT_FALSE(r.mesh.faces.empty());
+      } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::no_object) << mode << ": " << e.what();
+        ++no_object;
+      }
+    }
+  }
+  EXPECT_GT(no_object, 0);  // the smallest specks hold no triangle at all
+}
+
 }  // namespace
 }  // namespace shadescan

@@ -140,5 +140,19 @@ TEST(Mesh, GridSpacingAndClearance) {
   }
 }
 
+TEST(Mesh, CollinearOrTooFewPointsGiveNoFacesNotACrash) {
+  VertexSet line;
+  for (int i = 0; i < 4; ++i) line.points.emplace_back(10.0f + i, 20.0f);
+  for (int i = 0; i < 4; ++i) line.segments.emplace_back(i, (i + 1) % 4);
+  line.ring_points = 4;
+  EXPECT_TRUE(triangulate(line).faces.empty());
+  VertexSet two;
+  two.points = {{1, 1}, {5, 5}};
+  two.segments = {{0, 1}, {1, 0}};
+  two.ring_points = 2;
+  EXPECT_TRUE(triangulate(two).faces.empty());
+  EXPECT_TRUE(triangulate(VertexSet{}).faces.empty());
+}
+
 }  // namespace
 }  // namespace shadescan
