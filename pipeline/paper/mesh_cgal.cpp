@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "base/union_find.hpp"
 #include "pipeline/paper/mesh.hpp"
 
 namespace shadescan {
@@ -118,19 +119,15 @@ bool split_pinched_vertices(PlanarMesh& m, const std::vector<EdgeCount>& edges) 
       if (std::find(m.faces[f].begin(), m.faces[f].end(), v) != m.faces[f].end()) fs.push_back(f);
     }
     // Faces around v that share an edge v-w belong to one fan.
-    std::vector<int> fan(fs.size());
-    std::iota(fan.begin(), fan.end(), 0);
-    auto root = [&](int x) {
-      while (fan[x] != x) x = fan[x] = fan[fan[x]];
-      return x;
-    };
+    UnionFind fans(static_cast<int>(fs.size()));
+    const auto root = [&](int x) { return fans.find(x); };
     for (std::size_t i = 0; i < fs.size(); ++i) {
       for (std::size_t j = i + 1; j < fs.size(); ++j) {
         int shared = 0;
         for (int a : m.faces[fs[i]]) {
           for (int b : m.faces[fs[j]]) shared += a == b;
         }
-        if (shared >= 2) fan[root(static_cast<int>(i))] = root(static_cast<int>(j));
+        if (shared >= 2) fans.unite(static_cast<int>(i), static_cast<int>(j));
       }
     }
     std::vector<std::pair<int, int>> copy_of_fan;  // fan root -> new vertex
