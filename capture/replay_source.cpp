@@ -199,8 +199,12 @@ class PacedReplay final : public Source {
 // never took are counted as superseded without having been decoded.
 class LiveReplay final : public Source {
  public:
+  // fps = 0 plays like a 500 fps camera: far faster than any pipeline, yet a consumer that keeps
+  // up (a test reading every frame) is not outrun by a player that never pauses.
   explicit LiveReplay(const ReplayOptions& options)
-      : recording_(options), max_pixels_(options.max_pixels), period_(period_of(options.fps)) {
+      : recording_(options),
+        max_pixels_(options.max_pixels),
+        period_(options.fps > 0 ? period_of(options.fps) : std::chrono::milliseconds(2)) {
     player_ = std::thread([this] { play(); });
   }
 

@@ -12,7 +12,7 @@ namespace shadescan {
 
 struct ReplayOptions {
   std::filesystem::path path;  // a directory of images or a video file
-  double fps = 30;             // 0 = as fast as the pipeline takes them
+  double fps = 30;             // 0 = as fast as the pipeline takes them (live: 500 fps)
   int loop = 1;                // passes over the input; 0 = forever
   bool live = false;           // true: lose frames like a camera when the pipeline falls behind
   std::int64_t max_pixels = 50'000'000;
