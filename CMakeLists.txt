@@ -39,6 +39,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(LIBCAMERA REQUIRED IMPORTED_TARGET libcamera)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng16)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
 
 # Third-party headers are system headers, so their warnings never fail our build.
 foreach(dep_dirs OpenCV_INCLUDE_DIRS)

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <string>
 #include <system_error>
@@ -73,16 +74,30 @@ std::vector<unsigned char> read_regular_file(const fs::path& path, const ReadLim
   if (st.st_size > limits.max_bytes)
     unreadable(path, "file of " + std::to_string(st.st_size) + " bytes is over the limit of " +
                          std::to_string(limits.max_bytes));
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(st.st_size));
+  std::vector<unsigned char> bytes;
   std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::read(file.get(), bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) unreadable(path, errno_text(errno));
-    if (n == 0) break;  // the file shrank while we read: the decoder's checks judge what is there
-    done += static_cast<std::size_t>(n);
+  const auto read_up_to = [&](std::size_t size) {
+    bytes.resize(size);
+    while (done < bytes.size()) {
+      const ssize_t n = ::read(file.get(), bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) unreadable(path, errno_text(errno));
+      if (n == 0) break;  // the file shrank while we read: the decoder's checks judge it
+      done += static_cast<std::size_t>(n);
+    }
+    bytes.resize(done);
+  };
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (limits.check_head) {
+    read_up_to(std::min(size, limits.head_bytes));
+    try {
+      limits.check_head(bytes, st.st_size);
+    } catch (const Error& e) {
+      throw Error(e.kind(), path.string() + ": " + e.what());
+    }
+    if (done < std::min(size, limits.head_bytes)) return bytes;  // it shrank: judged as is
   }
-  bytes.resize(done);
+  read_up_to(size);
   return bytes;
 }
 
@@ -148,6 +163,20 @@ void StagedFile::commit() {
 
 void write_file_atomic(const fs::path& target, std::string_view data, const fs::path& staging) {
   StagedFile(target, data, staging).commit();
+}
+
+std::string unused_name(const fs::path& dir, std::string_view name,
+                        std::span<const std::string_view> suffixes, std::size_t max_stem) {
+  const std::string stem(name.substr(0, max_stem));
+  for (std::uint64_t n = 0;; ++n) {
+    const std::string candidate = n == 0 ? stem : stem + "~" + std::to_string(n);
+    bool free = true;
+    for (const std::string_view suffix : suffixes) {
+      struct stat st {};
+      if (::lstat((dir / (candidate + std::string(suffix))).c_str(), &st) == 0) free = false;
+    }
+    if (free) return candidate;
+  }
 }
 
 TempDirectory::TempDirectory(const fs::path& parent) {

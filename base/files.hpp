@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -23,11 +25,16 @@ int fsync_file(const std::filesystem::path& file) noexcept;
 struct ReadLimits {
   std::int64_t max_bytes = std::int64_t{1} << 30;  // larger files are refused unread
   bool follow_symlinks = true;  // false: a symlink is refused, as for inbox inputs
+  // Called with the first `head_bytes` bytes (fewer if the file is shorter) and the file's size
+  // before the rest is read; it throws to refuse the file. An image's header says how large it
+  // is, so a huge or hostile file is refused after reading a few kilobytes, not a gigabyte.
+  std::size_t head_bytes = 0;
+  std::function<void(std::span<const unsigned char> head, std::int64_t file_size)> check_head = {};
 };
 
 // The bytes of a regular file. A fifo, device, socket or directory is never opened (opening a
 // fifo blocks, a device may act), checked again after open in case the path was swapped.
-// Throws Error(bad_input) "cannot read PATH: why".
+// Throws Error(bad_input) "cannot read PATH: why"; what check_head throws, with PATH prefixed.
 std::vector<unsigned char> read_regular_file(const std::filesystem::path& path,
                                              const ReadLimits& limits = {});
 
@@ -67,6 +74,12 @@ void write_file_atomic(const std::filesystem::path& target, std::string_view dat
 // Renames `staged` (already written and fsynced) over `target`, then fsyncs target's directory.
 // Throws Error(io) naming both paths; a failed rename removes `staged`.
 void commit_file(const std::filesystem::path& staged, const std::filesystem::path& target);
+
+// The first of NAME, NAME~1, NAME~2, ... for which no DIR/<it><suffix> exists, for every suffix
+// given ("" for the name itself): where a quarantine or archive puts an entry without replacing
+// one. NAME is first cut to `max_stem` bytes, so that it and its suffixes fit in NAME_MAX.
+std::string unused_name(const std::filesystem::path& dir, std::string_view name,
+                        std::span<const std::string_view> suffixes, std::size_t max_stem = 240);
 
 // A temporary directory (mkdtemp) inside `parent`, removed with all it holds when it goes away.
 class TempDirectory {

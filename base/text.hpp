@@ -16,6 +16,11 @@ std::string lowercase(std::string_view text);
 // "out/a.PLY" -> "ply" (no dot; empty when there is no extension).
 std::string lowercase_extension(const std::filesystem::path& path);
 
+// `text` safe to put on one log or terminal line: control bytes (newline, ESC, DEL ...) and bytes
+// that are not valid UTF-8 become \xNN, a backslash becomes \\. File names are whatever bytes
+// an inbox writer chose; unescaped, a newline in one would forge a log line of any priority.
+std::string printable(std::string_view text);
+
 // strerror(err), thread-safe.
 std::string errno_text(int err);
 

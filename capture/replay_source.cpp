@@ -5,7 +5,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
-#include <opencv2/videoio.hpp>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -14,6 +13,7 @@
 #include "base/files.hpp"
 #include "base/text.hpp"
 #include "capture/latest_slot.hpp"
+#include "capture/video_reader.hpp"
 #include "io/image_decode.hpp"
 
 namespace shadescan {
@@ -60,8 +60,7 @@ class Recording {
     if (fs::is_directory(st)) {
       files_ = replay_images(options_.path);
     } else {
-      video_.open(options_.path.string());
-      if (!video_.isOpened()) bad_path(options_.path, "OpenCV cannot open it as a video");
+      video_ = open_video_or_refuse();
     }
   }
 
@@ -98,16 +97,16 @@ class Recording {
     RecordedFrame frame;
     frame.origin = options_.path.filename().string();
     cv::Mat picture;
-    if (!video_.read(picture) || picture.empty()) {
+    if (!video_->read(picture)) {
       if (pass_frames_ == 0) {  // a pass that yields nothing would loop forever
         error = "the video has no frames";
         return std::nullopt;
       }
       if (!next_pass()) return std::nullopt;
       pass_frames_ = 0;
-      video_.release();
-      video_.open(options_.path.string());  // seeking to frame 0 is unreliable across containers
-      if (!video_.read(picture) || picture.empty()) {
+      video_.reset();
+      video_ = open_video(options_.path);  // seeking to frame 0 is unreliable across containers
+      if (!video_->read(picture)) {
         error = "cannot reopen the video";
         return std::nullopt;
       }
@@ -123,9 +122,17 @@ class Recording {
     return frame;
   }
 
+  std::unique_ptr<VideoReader> open_video_or_refuse() const {
+    try {
+      return open_video(options_.path);
+    } catch (const Error& e) {
+      bad_path(options_.path, e.what());
+    }
+  }
+
   ReplayOptions options_;
   std::vector<fs::path> files_;  // empty for a video
-  cv::VideoCapture video_;
+  std::unique_ptr<VideoReader> video_;
   std::size_t index_ = 0;
   int pass_ = 0;
   std::uint64_t pass_frames_ = 0;

@@ -56,11 +56,13 @@ class Source {
   virtual std::optional<Frame> next(std::chrono::milliseconds timeout) = 0;
   virtual SourceStatus status() const = 0;
 
-  // Called just before the pipeline runs on the frame, so that a file-backed source can count
-  // the runs that died while working on an input.
-  virtual void begin_processing(const Frame& /*frame*/) {}
   // Called once per frame handed out. Live sources have nothing to retire.
   virtual void acknowledge(const Frame& /*frame*/, FrameOutcome /*outcome*/) {}
+  // acknowledge(failed) for a source that quarantines_failures(), with the name the failure
+  // record was written under (failed/<as>.json): the input goes to failed/<as>.
+  virtual void quarantine(const Frame& frame, const std::string& /*as*/) {
+    acknowledge(frame, FrameOutcome::failed);
+  }
   // A live source outruns the pipeline and loses frames (the newest wins, in the source's one
   // slot); a file-backed source is only read when the daemon wants a frame, so that every input
   // is processed.

@@ -17,7 +17,8 @@ struct WatchOptions {
   std::filesystem::path processing;  // <spool>/processing: same file system as the inbox
   std::filesystem::path done;        // <spool>/done, where after = "keep" moves published inputs
   std::filesystem::path failed;      // <spool>/failed, the quarantine
-  bool keep = false;                 // after = "keep"
+  std::filesystem::path attempts_dir = {};  // empty: <spool>/attempts (capture/attempt_log.hpp)
+  bool keep = false;                        // after = "keep"
   int attempts = 5;  // runs that may die while processing an input before it is quarantined
   std::int64_t max_pixels = 50'000'000;
 };

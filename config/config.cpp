@@ -134,6 +134,11 @@ void read_source(const Reader& r, const toml::table& t, SourceConfig& s) {
   s.max_fps = r.number(t, p, "max_fps", s.max_fps, 0);
   s.path = r.text(t, p, "path", "");
   s.fps = r.number(t, p, "fps", s.fps, 0);
+  // A frame period has to fit the clocks' nanosecond counts: one frame in 11 days at the least.
+  for (const auto& [key, value] : {std::pair{"max_fps", s.max_fps}, std::pair{"fps", s.fps}}) {
+    if (value > 0 && value < 1e-6)
+      r.fail(t.get(key), p + key, "must be 0 or at least 0.000001 (one frame in 11 days)");
+  }
   s.loop = r.integer(t, p, "loop", s.loop, 0);
   s.live = r.boolean(t, p, "live", s.live);
   s.inbox = r.text(t, p, "inbox", "");
@@ -162,10 +167,14 @@ void read_source(const Reader& r, const toml::table& t, SourceConfig& s) {
 
 // The [pipeline] table goes through the pipeline's own set_param, so that the daemon and the
 // CLI's --set accept exactly the same keys and values.
-void read_pipeline(const Reader& r, const toml::table& t, Params& params) {
+void read_pipeline(const Reader& r, const toml::table& t, Params& params, int& workers) {
   const auto& keys = param_keys();
   for (const auto& [key, node] : t) {
     const std::string name = "pipeline." + std::string(key.str());
+    if (key.str() == "workers") {
+      workers = r.integer(t, "pipeline.", "workers", workers, 0, 64);
+      continue;
+    }
     if (std::none_of(keys.begin(), keys.end(),
                      [&](const ParamInfo& info) { return info.key == key.str(); }))
       r.fail(&node, name, "unknown key");
@@ -250,7 +259,8 @@ Config parse_config(std::string_view text, std::string_view origin) {
   }
   Config config;
   if (const toml::table* t = r.table(root, "source")) read_source(r, *t, config.source);
-  if (const toml::table* t = r.table(root, "pipeline")) read_pipeline(r, *t, config.pipeline);
+  if (const toml::table* t = r.table(root, "pipeline"))
+    read_pipeline(r, *t, config.pipeline, config.workers);
   if (const toml::table* t = r.table(root, "output")) read_output(r, *t, config.output);
   return config;
 }

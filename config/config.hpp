@@ -43,6 +43,9 @@ struct OutputConfig {
 struct Config {
   SourceConfig source;
   Params pipeline;
+  // pipeline.workers: the daemon's pipeline threads, 0 = one per core. In [pipeline] because it
+  // is about running the pipeline, but not a Param: it changes no result.
+  int workers = 0;
   OutputConfig output;
 };
 

@@ -1,9 +1,9 @@
 # shadescand: the daemon. Everything but main() is in the library, so tests link the same code.
 shadescan_library(shadescan_daemon
   HEADERS args.hpp frame_id.hpp frame_result.hpp log.hpp loop.hpp make_source.hpp notify.hpp
-          record.hpp signals.hpp spool.hpp status.hpp
+          record.hpp signals.hpp spool.hpp status.hpp worker_pool.hpp
   SOURCES args.cpp frame_id.cpp frame_result.cpp log.cpp loop.cpp make_source.cpp notify.cpp
-          record.cpp signals.cpp spool.cpp status.cpp
+          record.cpp signals.cpp spool.cpp status.cpp worker_pool.cpp
   PUBLIC shadescan_config shadescan_capture shadescan_models shadescan_pipeline shadescan_base
          nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11 PkgConfig::SYSTEMD)
@@ -14,12 +14,23 @@ if(TARGET shadescan_camera AND SHADESCAN_DAEMON_CAMERA)
   target_compile_definitions(shadescan_daemon PRIVATE SHADESCAN_HAVE_CAMERA)
 endif()
 
-add_executable(shadescand main.cpp)
-target_link_libraries(shadescand PRIVATE shadescan_daemon shadescan_warnings)
+# The daemon is a module loaded by a small launcher, which blocks SIGTERM before the daemon's
+# libraries load (launcher.cpp says why).
+include(GNUInstallDirs)
+add_library(shadescand_module MODULE daemon_main.cpp)
+set_target_properties(shadescand_module PROPERTIES OUTPUT_NAME shadescand PREFIX ""
+  CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(shadescand_module PRIVATE shadescan_daemon shadescan_warnings)
+add_executable(shadescand launcher.cpp)
+target_link_libraries(shadescand PRIVATE shadescan_base shadescan_warnings)
+target_compile_definitions(shadescand PRIVATE
+  SHADESCAN_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  SHADESCAN_DAEMON_MODULE_BUILD="${CMAKE_CURRENT_BINARY_DIR}/shadescand.so")
+add_dependencies(shadescand shadescand_module)
 # The unit's ExecStart is /usr/sbin/shadescand: install with -DCMAKE_INSTALL_PREFIX=/usr, for
 # which GNUInstallDirs puts the configuration in /etc/shadescan (else <prefix>/etc/shadescan).
-include(GNUInstallDirs)
 install(TARGETS shadescand RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+install(TARGETS shadescand_module LIBRARY DESTINATION lib/shadescan)  # base/module.hpp
 install(FILES ${PROJECT_SOURCE_DIR}/config/shadescan.toml
   DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/shadescan)
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescand.service DESTINATION lib/systemd/system)

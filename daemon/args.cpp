@@ -17,6 +17,9 @@ std::variant<DaemonArgs, int> parse_args(int argc, char** argv) {
   std::string config = args.config.string();
   app.add_option("-c,--config", config, "configuration file (TOML)")->capture_default_str();
   app.add_flag("--check-config", args.check_config, "validate the configuration file and exit");
+  app.add_option("--reload", args.reload_pid,
+                 "send SIGHUP (reload the configuration) to the daemon with this PID and exit")
+      ->check(CLI::PositiveNumber);
   app.set_version_flag("--version", "shadescand 0.1.0");
   try {
     app.parse(argc, argv);

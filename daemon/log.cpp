@@ -4,11 +4,13 @@
 
 #include <string>
 
+#include "base/text.hpp"
+
 namespace shadescan {
 
 void log(LogLevel level, std::string_view message) {
   std::string line = "<" + std::to_string(static_cast<int>(level)) + ">";
-  line += message;
+  line += printable(message);  // one message is one line, at the level given here
   line += '\n';
   std::size_t done = 0;
   while (done < line.size()) {

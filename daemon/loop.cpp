@@ -1,6 +1,8 @@
 #include "daemon/loop.hpp"
 
 #include <csignal>
+#include <cstdlib>
+#include <map>
 #include <optional>
 
 #include "base/error.hpp"
@@ -10,6 +12,7 @@
 #include "daemon/make_source.hpp"
 #include "daemon/notify.hpp"
 #include "daemon/status.hpp"
+#include "daemon/worker_pool.hpp"
 
 namespace shadescan {
 namespace {
@@ -17,16 +20,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-constexpr auto report_period = std::chrono::milliseconds(500);  // "at least once a second"
+constexpr auto report_period = milliseconds(500);       // "at least once a second"
 constexpr auto retry_period = std::chrono::seconds(1);  // a full disk is polled, not watched
 constexpr milliseconds tick{100};  // longest wait before signals are looked at again
-
-// A frame whose result is computed but not yet in the spool (the disk may be full).
-struct Pending {
-  Frame frame;
-  FrameResult result;
-  Clock::time_point next_try{};
-};
+// systemd's TimeoutStopSec is 10 s and the promise is 5 s: frames in flight get this long to
+// finish after SIGTERM; the rest are abandoned, their inputs left for the next run.
+constexpr auto stop_grace = std::chrono::milliseconds(3500);
 
 // The counters of the sources a reload replaced, so that status.json counts from the start.
 struct RetiredSources {
@@ -40,16 +39,24 @@ struct RetiredSources {
   }
 };
 
+// A frame handed to the workers: what the source needs to retire it, without its pixels.
+struct InFlight {
+  Frame frame;
+  Clock::time_point started;
+};
+
 class Loop {
  public:
   Loop(Daemon daemon, SignalFd& signals) : d_(std::move(daemon)), signals_(signals) {
     status_.source_kind = to_string(d_.config.source.kind);
+    make_pool();
   }
 
   int run() {
     status_.state = DaemonState::running;
-    log(LogLevel::notice,
-        "shadescand: " + status_.source_kind + " source, spool " + d_.spool->root().string());
+    log(LogLevel::notice, "shadescand: " + status_.source_kind + " source, " +
+                              std::to_string(pool_->workers()) + " pipeline workers, spool " +
+                              d_.spool->root().string());
     notifier_.ready();
     report(true);
     bool finished = false;
@@ -58,28 +65,39 @@ class Loop {
       if (stopping_) break;
       report(false);
       notifier_.watchdog_tick();
-      if (pending_) {
-        if (Clock::now() >= pending_->next_try) {
-          deliver();
-        } else {
-          handle_signals(tick);
-        }
-        continue;
+      collect(milliseconds(0));
+      publish_ready();
+      if (deferred_ && in_flight_.empty() && (ready_.empty() || blocked_)) {
+        release_ready();  // a full spool must not hold a reload back
+        apply_deferred();
       }
-      if (d_.source->status().state == SourceState::finished) {
+      if (d_.source->status().state == SourceState::finished && idle()) {
         finished = true;
         break;
+      }
+      if (!can_take()) {
+        // Full pool, a blocked spool or a reload waiting for the frames in flight.
+        if (pool_->in_flight() > 0 && !blocked_) {
+          collect(tick);
+        } else {
+          handle_signals(blocked_ ? std::min(tick, until(next_try_)) : tick);
+        }
+        continue;
       }
       // max_fps: the next frame is taken no earlier than this. A live source meanwhile keeps
       // only its newest frame, counting the others as superseded; a file-backed one waits.
       if (const Clock::time_point now = Clock::now(); now < next_allowed_) {
-        handle_signals(std::min(
-            tick, std::chrono::duration_cast<milliseconds>(next_allowed_ - now) + milliseconds(1)));
+        if (pool_->in_flight() > 0) {
+          collect(std::min(tick, until(next_allowed_)));
+        } else {
+          handle_signals(std::min(tick, until(next_allowed_)));
+        }
         continue;
       }
       std::optional<Frame> frame;
       try {
-        frame = d_.source->next(tick);
+        // Short waits while results may come back, so that publishing never lags a frame.
+        frame = d_.source->next(pool_->in_flight() > 0 ? milliseconds(10) : tick);
       } catch (const std::exception& e) {
         return fatal(std::string("source: ") + e.what());
       }
@@ -88,25 +106,67 @@ class Loop {
         next_allowed_ =
             Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(1.0 / d_.config.source.max_fps));
-      process(std::move(*frame));
+      submit(std::move(*frame));
     }
-    status_.state = DaemonState::stopping;
-    notifier_.stopping();
-    report(true);
-    if (pending_) d_.source->acknowledge(pending_->frame, FrameOutcome::released);
-    status_.state = DaemonState::stopped;
-    report(true);
-    log(LogLevel::notice, finished ? "shadescand: replay finished" : "shadescand: stopped");
-    return 0;
+    return shut_down(finished);
   }
 
  private:
+  static milliseconds until(Clock::time_point t) {
+    return std::max(milliseconds(1),
+                    std::chrono::duration_cast<milliseconds>(t - Clock::now()) + milliseconds(1));
+  }
+
+  void make_pool() {
+    pool_.reset();
+    pool_ =
+        std::make_unique<WorkerPool>(d_.config.workers > 0 ? d_.config.workers : default_workers());
+    status_.workers = pool_->workers();
+  }
+
+  bool idle() const { return in_flight_.empty() && ready_.empty(); }
+  bool can_take() const { return !blocked_ && !deferred_ && pool_->has_room(); }
+
   int fatal(const std::string& why) {
     log(LogLevel::error, "shadescand: " + why);
     status_.state = DaemonState::failed;
     status_.last_error = why;
+    abandon_in_flight();
     report(true);
+    if (abandoned_) std::_Exit(1);
     return 1;
+  }
+
+  void submit(Frame frame) {
+    const std::uint64_t order = next_order_++;
+    Job job;
+    job.order = order;
+    job.id = frame_id(frame);
+    job.params = d_.config.pipeline;
+    InFlight& f = in_flight_[order];
+    f.frame = frame;
+    f.frame.bgr = cv::Mat();  // the worker's copy holds the pixels
+    f.started = Clock::now();
+    job.frame = std::move(frame);
+    pool_->submit(std::move(job));
+  }
+
+  void collect(milliseconds wait) {
+    while (std::optional<Finished> f = pool_->next_finished(wait)) {
+      wait = milliseconds(0);
+      in_flight_.erase(f->order);
+      ready_.emplace(f->order, std::move(*f));
+    }
+  }
+
+  // Results in capture order: a frame finished early waits for the ones taken before it.
+  void publish_ready() {
+    while (!ready_.empty() && ready_.begin()->first == next_publish_) {
+      if (blocked_ && Clock::now() < next_try_) return;
+      if (!deliver(ready_.begin()->second)) return;
+      ready_.erase(ready_.begin());
+      ++next_publish_;
+    }
   }
 
   void handle_signals(milliseconds wait) {
@@ -114,10 +174,10 @@ class Loop {
       wait = milliseconds(0);
       if (*sig == SIGHUP) {
         reload();
-      } else {
+      } else if (!stopping_) {
         log(LogLevel::notice, std::string("shadescand: ") +
                                   (*sig == SIGINT ? "SIGINT" : "SIGTERM") +
-                                  ", stopping after the frame in flight");
+                                  ", stopping after the frames in flight");
         stopping_ = true;
       }
     }
@@ -136,21 +196,41 @@ class Loop {
       return;
     }
     const bool new_spool = next.output.spool != d_.config.output.spool;
-    if (new_spool || !same_source(next.source, d_.config.source) ||
-        inbox_path(next) != inbox_path(d_.config) ||
-        next.pipeline.max_pixels != d_.config.pipeline.max_pixels) {
-      if (!reopen(next, new_spool)) {
-        notifier_.ready();
-        return;
-      }
+    const bool reopen = new_spool || !same_source(next.source, d_.config.source) ||
+                        inbox_path(next) != inbox_path(d_.config) ||
+                        next.pipeline.max_pixels != d_.config.pipeline.max_pixels ||
+                        next.workers != d_.config.workers;
+    if (reopen) {
+      // Source, spool and workers change only between frames: the frames in flight finish and
+      // are published with what they were taken with.
+      deferred_ = std::move(next);
+      if (!idle())
+        log(LogLevel::notice, "reload: applying after the " +
+                                  std::to_string(in_flight_.size() + ready_.size()) +
+                                  " frames in flight");
+      if (idle()) apply_deferred();
+      return;
     }
     d_.config = std::move(next);
-    status_.source_kind = to_string(d_.config.source.kind);
     log(LogLevel::notice, "reload: configuration " + d_.config_path.string() + " applied");
     notifier_.ready();
   }
 
+  void apply_deferred() {
+    Config next = std::move(*deferred_);
+    deferred_.reset();
+    if (reopen(next, next.output.spool != d_.config.output.spool)) {
+      const bool new_workers = next.workers != d_.config.workers;
+      d_.config = std::move(next);
+      status_.source_kind = to_string(d_.config.source.kind);
+      if (new_workers) make_pool();
+      log(LogLevel::notice, "reload: configuration " + d_.config_path.string() + " applied");
+    }
+    notifier_.ready();
+  }
+
   // Replaces spool and source for a reload; false (and the old ones kept) when the new fail.
+  // Called only when nothing is in flight.
   bool reopen(const Config& next, bool new_spool) {
     std::unique_ptr<Spool> spool;
     if (new_spool) {
@@ -162,11 +242,9 @@ class Loop {
         return false;
       }
     }
-    // The old source must let go of its inputs before the new one scans for them.
-    if (pending_) d_.source->acknowledge(pending_->frame, FrameOutcome::released);
-    pending_.reset();
+    blocked_ = false;
     retired_.retire(d_.source->status());
-    d_.source.reset();
+    d_.source.reset();  // it lets go of its inputs before the new one scans for them
     try {
       d_.source = make_source(next, spool ? *spool : *d_.spool);
     } catch (const Error& e) {
@@ -179,54 +257,95 @@ class Loop {
     return true;
   }
 
-  void process(Frame frame) {
-    d_.source->begin_processing(frame);
-    const std::string id = frame_id(frame);
-    pending_ = Pending{.frame = {}, .result = process_frame(frame, d_.config.pipeline, id)};
-    pending_->frame = std::move(frame);
-    deliver();
-  }
-
-  // Puts the pending result into the spool, or keeps it for a retry when the spool refuses.
-  void deliver() {
-    Pending& p = *pending_;
-    const FrameResult& r = p.result;
+  // Puts a result into the spool; false when the spool refuses (it is then retried).
+  bool deliver(Finished& f) {
+    const FrameResult& r = f.result;
     const bool quarantine = !r.ok() && d_.source->quarantines_failures();
+    std::string quarantined_as;
     try {
       if (quarantine) {
-        d_.spool->write_failure(p.frame.origin, r);
+        quarantined_as = d_.spool->write_failure(f.frame.origin, r);
       } else {
-        d_.spool->publish(r, d_.config.output.formats, p.frame.bgr);
+        d_.spool->publish(r, d_.config.output.formats, f.frame.bgr);
       }
       d_.spool->retain(d_.config.output.keep);
     } catch (const Error& e) {
-      const std::string why = "cannot publish " + r.id + " (" + p.frame.origin + "): " + e.what();
-      if (status_.state != DaemonState::blocked || status_.last_error != why)
+      const std::string why = "cannot publish " + r.id + " (" + f.frame.origin + "): " + e.what();
+      if (!blocked_ || status_.last_error != why)
         log(LogLevel::error, why + "; input kept, retrying every second");
+      blocked_ = true;
       status_.state = DaemonState::blocked;
       status_.last_error = why;
-      p.next_try = Clock::now() + retry_period;
+      next_try_ = Clock::now() + retry_period;
       report(true);
-      return;
+      return false;
     }
-    if (status_.state == DaemonState::blocked) {
+    if (blocked_) {
       log(LogLevel::notice, "spool writable again, publishing resumed");
-      status_.state = DaemonState::running;
+      blocked_ = false;
+      status_.state = stopping_ ? DaemonState::stopping : DaemonState::running;
     }
     if (r.ok()) {
       ++status_.frames_published;
-      log(LogLevel::info, "published " + r.id + " (" + p.frame.origin +
+      log(LogLevel::info, "published " + r.id + " (" + f.frame.origin +
                               "): " + std::to_string(r.vertices) + " vertices, " +
                               std::to_string(r.faces) + " faces");
-      d_.source->acknowledge(p.frame, FrameOutcome::published);
+      d_.source->acknowledge(f.frame, FrameOutcome::published);
     } else {
       ++status_.frames_failed;
-      log(LogLevel::warning, "failed " + r.id + " (" + p.frame.origin + "): " + r.error);
-      status_.last_error = p.frame.origin + ": " + r.error;
-      d_.source->acknowledge(p.frame, FrameOutcome::failed);
+      log(LogLevel::warning, "failed " + r.id + " (" + f.frame.origin + "): " + r.error);
+      status_.last_error = f.frame.origin + ": " + r.error;
+      if (quarantine) {
+        d_.source->quarantine(f.frame, quarantined_as);
+      } else {
+        d_.source->acknowledge(f.frame, FrameOutcome::failed);
+      }
     }
     meter_.tick(Clock::now());
-    pending_.reset();
+    return true;
+  }
+
+  void release_ready() {
+    for (auto& [order, f] : ready_) d_.source->acknowledge(f.frame, FrameOutcome::released);
+    if (!ready_.empty()) next_publish_ = ready_.rbegin()->first + 1;
+    ready_.clear();
+  }
+
+  // Frames not finished or not published are released: a watch input stays in processing/
+  // for the next run, without counting an attempt. Workers still busy are abandoned.
+  void abandon_in_flight() {
+    release_ready();
+    if (in_flight_.empty()) return;
+    for (auto& [order, f] : in_flight_) d_.source->acknowledge(f.frame, FrameOutcome::released);
+    log(LogLevel::warning, "shadescand: " + std::to_string(in_flight_.size()) +
+                               " frames still in the pipeline abandoned; their inputs are kept "
+                               "for the next run");
+    in_flight_.clear();
+    pool_->abandon();
+    abandoned_ = true;
+  }
+
+  int shut_down(bool finished) {
+    status_.state = DaemonState::stopping;
+    notifier_.stopping();
+    report(true);
+    const Clock::time_point deadline = Clock::now() + stop_grace;
+    while (!idle() && Clock::now() < deadline) {
+      collect(std::min(milliseconds(50), until(deadline)));
+      publish_ready();
+      if (blocked_ && pool_->in_flight() == 0) break;  // a full disk: the input is kept
+      report(false);
+      notifier_.watchdog_tick();
+      handle_signals(milliseconds(0));
+    }
+    abandon_in_flight();
+    status_.state = DaemonState::stopped;
+    report(true);
+    log(LogLevel::notice, finished ? "shadescand: replay finished" : "shadescand: stopped");
+    // Abandoned threads are still inside the pipeline: unwinding (static destructors, the pool)
+    // would pull memory from under them. Everything of value is already fsynced in the spool.
+    if (abandoned_) std::_Exit(0);
+    return 0;
   }
 
   void report(bool force) {
@@ -240,6 +359,11 @@ class Loop {
     status_.frames_dropped += source.dropped;
     status_.reconnects = retired_.reconnects + source.reconnects;
     status_.fps = meter_.rate(now);
+    status_.frames_in_flight = static_cast<int>(in_flight_.size() + ready_.size());
+    status_.frame_seconds =
+        in_flight_.empty()
+            ? 0.0
+            : std::chrono::duration<double>(now - in_flight_.begin()->second.started).count();
     if (!source.last_error.empty() && source.last_error != last_source_error_) {
       last_source_error_ = source.last_error;
       status_.last_error = "source: " + source.last_error;
@@ -260,8 +384,16 @@ class Loop {
   Notifier notifier_;
   DaemonStatus status_;
   RateMeter meter_{Clock::now()};
-  std::optional<Pending> pending_;
+  std::unique_ptr<WorkerPool> pool_;
+  std::map<std::uint64_t, InFlight> in_flight_;  // by capture order
+  std::map<std::uint64_t, Finished> ready_;      // finished, waiting for their turn
+  std::uint64_t next_order_ = 0;
+  std::uint64_t next_publish_ = 0;
+  bool blocked_ = false;  // the spool refused the next result; retried at next_try_
+  Clock::time_point next_try_{};
+  std::optional<Config> deferred_;  // a reload that waits for the frames in flight
   bool stopping_ = false;
+  bool abandoned_ = false;
   Clock::time_point last_report_{};
   Clock::time_point next_allowed_{};
   RetiredSources retired_;

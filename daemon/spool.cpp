@@ -1,9 +1,13 @@
 #include "daemon/spool.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "base/error.hpp"
 #include "base/files.hpp"
@@ -39,15 +43,38 @@ Spool::Spool(fs::path root) : root_(std::move(root)) {
   for (fs::directory_iterator it(out(), ec), end; !ec && it != end; it.increment(ec))
     names.push_back(it->path().filename().string());
   if (ec) throw Error(ErrorKind::io, "cannot list " + out().string() + ": " + ec.message());
+  // Records of earlier runs, in the order they were written (the daemon set their mtime, not a
+  // writer), ID breaking ties.
+  std::vector<std::pair<fs::file_time_type, std::string>> records;
   for (const std::string& name : names) {
-    if (name.ends_with(".json") && id_of(name) + ".json" == name) ids_.insert(id_of(name));
+    if (!name.ends_with(".json") || id_of(name) + ".json" != name) continue;
+    const fs::file_time_type written = fs::last_write_time(out() / name, ec);
+    records.emplace_back(ec ? fs::file_time_type{} : written, id_of(name));
   }
+  std::sort(records.begin(), records.end());
+  for (const auto& [written, id] : records) remember(id);
   for (const std::string& name : names) {
     if (!ids_.contains(id_of(name))) {
       std::error_code ignored;
       fs::remove(out() / name, ignored);
     }
   }
+  // A spool mounted read-only would otherwise look healthy until the first frame.
+  write_file_atomic(tmp() / ".writable", "", tmp());
+  fs::remove(tmp() / ".writable", ec);
+}
+
+void Spool::remember(const std::string& id) {
+  forget(id);
+  ids_[id] = next_order_;
+  by_order_[next_order_++] = id;
+}
+
+void Spool::forget(const std::string& id) {
+  const auto at = ids_.find(id);
+  if (at == ids_.end()) return;
+  by_order_.erase(at->second);
+  ids_.erase(at);
 }
 
 void Spool::remove_id_files(const std::string& id, bool record_too) {
@@ -87,7 +114,7 @@ void Spool::publish(const FrameResult& result, const std::vector<std::string>& f
     // A record left from an earlier publish of this ID must not outlive the files it names.
     if (ids_.contains(id)) {
       fs::remove(out() / (id + ".json"), ec);
-      ids_.erase(id);
+      forget(id);
     }
     touched_out = true;
     for (const fs::path& f : staged) commit_file(f, out() / f.filename());
@@ -103,21 +130,23 @@ void Spool::publish(const FrameResult& result, const std::vector<std::string>& f
     throw Error(ErrorKind::io, "publish " + id + ": " + e.what());
   }
   fs::remove_all(stage, ec);
-  ids_.insert(id);
+  remember(id);
 }
 
-void Spool::write_failure(const std::string& name, const FrameResult& result) {
-  // A name near NAME_MAX (255) has no room for ".json": shorten the record's name, not refuse it,
-  // or one input would block the spool for good. The record keeps the full name in "input".
-  const std::string stem = name.size() > 240 ? name.substr(0, 240) : name;
-  write_file_atomic(failed() / (stem + ".json"), json_text(record_json(result)), tmp());
+std::string Spool::write_failure(const std::string& name, const FrameResult& result) {
+  static constexpr std::string_view suffixes[] = {"", ".json"};
+  const std::string as = unused_name(failed(), name, suffixes);
+  nlohmann::json record = record_json(result);
+  record["quarantined_as"] = as;
+  write_file_atomic(failed() / (as + ".json"), json_text(record), tmp());
+  return as;
 }
 
 void Spool::retain(int keep) {
   if (keep <= 0) return;
   while (ids_.size() > static_cast<std::size_t>(keep)) {
-    const std::string oldest = *ids_.begin();
-    ids_.erase(ids_.begin());
+    const std::string oldest = by_order_.begin()->second;
+    forget(oldest);
     // The record goes first: a consumer that sees it may still rely on the files.
     std::error_code ec;
     fs::remove(out() / (oldest + ".json"), ec);

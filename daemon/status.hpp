@@ -32,8 +32,11 @@ struct DaemonStatus {
   DropCounts frames_dropped;  // status.json: frames_dropped (total) and frames_dropped_by_reason
   std::uint64_t frames_failed = 0;
   std::uint64_t reconnects = 0;
-  double fps = 0;          // frames finished (published or failed) per second, last 5 s
-  std::string last_error;  // empty: null in JSON
+  int workers = 0;           // pipeline threads
+  int frames_in_flight = 0;  // taken from the source, not yet published
+  double frame_seconds = 0;  // how long the oldest frame in flight has been running
+  double fps = 0;            // frames finished (published or failed) per second, last 5 s
+  std::string last_error;    // empty: null in JSON
 };
 
 nlohmann::json status_json(const DaemonStatus& status);

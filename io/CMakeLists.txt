@@ -1,11 +1,13 @@
 # io: two libraries, so that the frame sources can decode images without linking the algorithms.
 #   shadescan_images  image decoding (bounded, complete files only) and PNG writing
 #   shadescan_models  the OpenMesh model built from a reconstruction, and the model files
+#   The codecs are the libraries themselves (libjpeg-turbo, libpng, libwebp), never OpenCV's
+#   imgcodecs, which pulls in 139 shared libraries (GDAL, GDCM, ...) at every program start.
 shadescan_library(shadescan_images
-  HEADERS image_decode.hpp png_file.hpp
-  SOURCES image_decode.cpp png_file.cpp
+  HEADERS image_decode.hpp jpeg_decode.hpp png_decode.hpp webp_decode.hpp png_file.hpp
+  SOURCES image_decode.cpp jpeg_decode.cpp png_decode.cpp webp_decode.cpp png_file.cpp
   PUBLIC shadescan_base opencv_core
-  PRIVATE opencv_imgcodecs opencv_imgproc)
+  PRIVATE PkgConfig::TURBOJPEG PkgConfig::PNG PkgConfig::WEBP opencv_imgproc)
 
 shadescan_library(shadescan_models
   HEADERS model.hpp model_files.hpp

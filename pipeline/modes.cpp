@@ -75,7 +75,8 @@ void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
     r.clusters.mean_intensity.push_back(sfs.albedo[order[i]] * params.depth_scale);
   }
   for (const auto& q : r.pixels) {
-    r.clusters.label.push_back(rank_of[sfs.materials.label.at<unsigned char>(q)]);
+    r.clusters.label.push_back(
+        rank_of[sample_label(sfs.materials.label, q, params.sfs_downsample)]);
   }
 }
 

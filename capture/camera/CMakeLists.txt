@@ -7,4 +7,4 @@ shadescan_library(shadescan_camera
           v4l2_device.cpp v4l2_source.cpp camera_listing.cpp camera_manager.cpp
           libcamera_session.cpp libcamera_source.cpp
   PUBLIC shadescan_capture shadescan_base opencv_core
-  PRIVATE PkgConfig::LIBCAMERA opencv_imgcodecs opencv_imgproc)
+  PRIVATE shadescan_images PkgConfig::LIBCAMERA opencv_imgproc)

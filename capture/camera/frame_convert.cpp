@@ -2,12 +2,12 @@
 
 #include <linux/videodev2.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "base/error.hpp"
 #include "capture/camera/jpeg_huffman.hpp"
+#include "io/jpeg_decode.hpp"
 
 namespace shadescan {
 namespace {
@@ -18,16 +18,17 @@ std::string fourcc_name(std::uint32_t fourcc) {
   return name;
 }
 
+// The frame's own header must give the negotiated size: a damaged or hostile frame claiming
+// 7000x7000 would otherwise make every frame cost 150 MB before anything could refuse it.
 cv::Mat decode_mjpeg(const RawFrame& frame) {
-  std::vector<unsigned char> jpeg = with_standard_huffman_tables(frame.bytes);
-  cv::Mat bgr;
-  try {
-    bgr = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {  // OPENCV_IO_MAX_IMAGE_PIXELS and friends throw
-    throw Error(ErrorKind::bad_input, std::string{"MJPEG frame not decodable: "} + e.what());
-  }
-  if (bgr.empty()) throw Error(ErrorKind::bad_input, "MJPEG frame not decodable");
-  return bgr;
+  const std::vector<unsigned char> jpeg = with_standard_huffman_tables(frame.bytes);
+  const ImageHeader header = jpeg_header(jpeg);
+  if (header.width != frame.width || header.height != frame.height)
+    throw Error(ErrorKind::bad_input, "MJPEG frame of " + std::to_string(header.width) + "x" +
+                                          std::to_string(header.height) + " in a " +
+                                          std::to_string(frame.width) + "x" +
+                                          std::to_string(frame.height) + " stream");
+  return decode_jpeg(jpeg, std::int64_t{frame.width} * frame.height);
 }
 
 }  // namespace

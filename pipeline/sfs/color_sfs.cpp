@@ -208,4 +208,10 @@ double sample_depth(const cv::Mat& depth, cv::Point p, int downsample) {
   return (1 - ty) * top + ty * bottom;
 }
 
+unsigned char sample_label(const cv::Mat& label, cv::Point p, int downsample) {
+  const int f = std::max(1, downsample);
+  const int x = std::clamp(p.x / f, 0, label.cols - 1), y = std::clamp(p.y / f, 0, label.rows - 1);
+  return label.at<unsigned char>(y, x);
+}
+
 }  // namespace shadescan

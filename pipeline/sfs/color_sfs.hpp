@@ -41,4 +41,8 @@ ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& pa
 // Bilinear sample of a grid depth map at pixel p of the full-resolution image.
 double sample_depth(const cv::Mat& depth, cv::Point p, int downsample);
 
+// The grid cell's value (e.g. a material label) at pixel p of the full-resolution image: the
+// grid holds every `downsample`-th pixel, so p must be mapped onto it, never used as is.
+unsigned char sample_label(const cv::Mat& label, cv::Point p, int downsample);
+
 }  // namespace shadescan

@@ -17,6 +17,21 @@ TEST(Text, JoinLowercaseExtension) {
   EXPECT_EQ(lowercase("MiXeD"), "mixed");
 }
 
+// Issue 11 (log injection): a newline and "<0>" in an inbox name must not start a log line.
+TEST(Text, PrintableEscapesControlBytesAndInvalidUtf8) {
+  EXPECT_EQ(printable("plain name.png"), "plain name.png");
+  EXPECT_EQ(printable("a\n<0>forged"), "a\\x0a<0>forged");
+  EXPECT_EQ(printable("esc\x1b[31m del\x7f"), "esc\\x1b[31m del\\x7f");
+  EXPECT_EQ(printable("back\\slash"), "back\\\\slash");
+  EXPECT_EQ(printable("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x93\xb7"),
+            "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x93\xb7");
+  EXPECT_EQ(printable("bad\xff.png"), "bad\\xff.png");
+  EXPECT_EQ(printable("cut\xe2\x82"), "cut\\xe2\\x82");             // sequence cut short
+  EXPECT_EQ(printable("over\xc0\xaf"), "over\\xc0\\xaf");           // overlong '/'
+  EXPECT_EQ(printable("surr\xed\xa0\x80"), "surr\\xed\\xa0\\x80");  // UTF-16 surrogate
+  EXPECT_EQ(printable(std::string_view("nul\0x", 5)), "nul\\x00x");
+}
+
 TEST(UnionFind, JoinsSetsTransitively) {
   UnionFind u(6);
   u.unite(0, 1);

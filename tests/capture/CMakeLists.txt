@@ -8,7 +8,7 @@ foreach(src ${capture_tests})
   target_compile_definitions(capture_${name} PRIVATE
     SHADESCAN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SHADESCAN_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_link_libraries(capture_${name} PRIVATE shadescan_capture nlohmann_json::nlohmann_json
-    opencv_imgcodecs opencv_imgproc
+    opencv_imgcodecs opencv_imgproc opencv_videoio
     GTest::gtest_main shadescan_warnings)
   gtest_discover_tests(capture_${name} PROPERTIES ${SHADESCAN_TEST_PROPERTIES}
     DISCOVERY_TIMEOUT 60)

@@ -97,10 +97,17 @@ TEST(ReplaySource, VideoFileLooped) {
   const auto source = make_replay_source({.path = video, .fps = 0, .loop = 2, .live = true});
   EXPECT_TRUE(source->live());
   const std::vector<Frame> frames = drain(*source);
-  ASSERT_EQ(frames.size(), 8u);
+  // Live: a frame the consumer was too slow for is superseded, never lost without a count. Two
+  // loops of four frames are eight captures either way.
+  const SourceStatus status = source->status();
+  EXPECT_EQ(status.captured, 8u);
+  EXPECT_EQ(frames.size() + status.dropped.superseded, 8u);
+  ASSERT_GE(frames.size(), 2u);
   for (std::size_t i = 0; i < frames.size(); ++i) {
     EXPECT_EQ(frames[i].origin, "clip.avi");
-    EXPECT_EQ(frames[i].sequence, i);
+    if (i > 0) {
+      EXPECT_GT(frames[i].sequence, frames[i - 1].sequence);
+    }
     ASSERT_FALSE(frames[i].failure);
     EXPECT_EQ(frames[i].bgr.size(), cv::Size(160, 160));
   }

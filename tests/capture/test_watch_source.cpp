@@ -1,10 +1,16 @@
 // The watch source: backlog and inotify, claims by rename, retirement on acknowledge, resume and
 // quarantine after repeated crashes, symlinks never followed.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iterator>
 
 #include "capture/content_key.hpp"
 #include "capture/watch_source.hpp"
 #include "support.hpp"
+#include "support/error_kind.hpp"
 
 namespace shadescan {
 namespace {
@@ -12,6 +18,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::names;
 using test::TempDir;
+namespace fs = std::filesystem;
 
 struct Folders {
   TempDir dir;
@@ -109,33 +116,36 @@ TEST(WatchSource, ResumesClaimedInputsFirstAndKeepsTheirIdentity) {
   EXPECT_EQ(frame->origin, "a.png");
 }
 
-// Inputs that only waited in the queue when a run ended have not been tried.
-TEST(WatchSource, ReleasedOrMerelyClaimedInputsCountNoAttempt) {
+// Issue 11: clean stops (the spool full, SIGTERM) counted as attempts, so a good input was
+// quarantined after five restarts. A released input takes its attempt back.
+TEST(WatchSource, ReleasedInputsCountNoAttempt) {
   Folders f;
   WatchOptions o = f.options();
   o.attempts = 1;
-  for (int run = 0; run < 3; ++run) {
+  for (int run = 0; run < 4; ++run) {
     const auto source = make_watch_source(o);
     if (run == 0) test::drop_into(f.dir / "inbox", "x.png", 1);
     std::optional<Frame> frame = next_frame(*source);
     ASSERT_TRUE(frame);
     EXPECT_FALSE(frame->failure) << "run " << run;
-    if (run == 1) source->acknowledge(*frame, FrameOutcome::released);
+    source->acknowledge(*frame, FrameOutcome::released);
   }
   EXPECT_EQ(names(f.dir / "processing"), std::vector<std::string>{"x.png"});
 }
 
-TEST(WatchSource, InputThatKeepsStoppingTheDaemonIsQuarantined) {
+// The attempt is counted when the input is taken, before it is read or decoded (issue 11: a
+// crash in the decoder was never counted): a run that dies after next() has tried it.
+void expect_quarantined_after_deaths(const std::string& name) {
   Folders f;
   WatchOptions o = f.options();
   o.attempts = 2;
   for (int run = 0; run < 2; ++run) {
     const auto source = make_watch_source(o);
-    if (run == 0) test::drop_into(f.dir / "inbox", "crash.png", 1);
+    if (run == 0) test::drop_into(f.dir / "inbox", name, 1);
     std::optional<Frame> frame = next_frame(*source);
     ASSERT_TRUE(frame);
     EXPECT_FALSE(frame->failure) << "run " << run;
-    source->begin_processing(*frame);  // and the run dies in the pipeline
+    // No acknowledge: the run dies working on it.
   }
   const auto source = make_watch_source(o);
   std::optional<Frame> frame = next_frame(*source);
@@ -144,8 +154,73 @@ TEST(WatchSource, InputThatKeepsStoppingTheDaemonIsQuarantined) {
   EXPECT_NE(std::string(frame->failure->what()).find("stopped 2 times"), std::string::npos)
       << frame->failure->what();
   source->acknowledge(*frame, FrameOutcome::failed);
-  EXPECT_EQ(names(f.dir / "failed"), std::vector<std::string>{"crash.png"});
-  EXPECT_TRUE(names(f.dir / "processing").empty());  // the attempt counter went with it
+  EXPECT_EQ(names(f.dir / "failed"), std::vector<std::string>{name.substr(0, 240)});
+  EXPECT_TRUE(names(f.dir / "processing").empty());
+  EXPECT_TRUE(names(f.dir / "attempts").empty());  // the count went with it
+}
+
+TEST(WatchSource, InputThatKeepsStoppingTheDaemonIsQuarantined) {
+  expect_quarantined_after_deaths("crash.png");
+}
+
+// Issue 11: a name of >= 246 bytes left no room for ".<name>.attempts" and the guard was off.
+TEST(WatchSource, CrashGuardHoldsForNamesAtNameMax) {
+  expect_quarantined_after_deaths(std::string(245, 'n') + ".png");  // 249 bytes
+}
+
+// Issue 11: the rescan claimed a file still being written and quarantined it as truncated.
+TEST(WatchSource, FileStillBeingWrittenIsNotClaimedUntilClosed) {
+  Folders f;
+  std::filesystem::create_directories(f.dir / "inbox");
+  test::write_disc(f.dir / "whole.png", 1);
+  const std::string bytes = [&] {
+    std::ifstream in(f.dir / "whole.png", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  const fs::path path = f.dir / "inbox" / "slow.png";
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::write(fd, bytes.data(), bytes.size() / 2), static_cast<ssize_t>(bytes.size() / 2));
+  const auto source = make_watch_source(f.options());  // its first scan sees the half file
+  EXPECT_FALSE(next_frame(*source, 600ms));
+  EXPECT_EQ(names(f.dir / "inbox"), std::vector<std::string>{"slow.png"});
+  const std::size_t rest = bytes.size() - bytes.size() / 2;
+  ASSERT_EQ(::write(fd, bytes.data() + bytes.size() / 2, rest), static_cast<ssize_t>(rest));
+  ::close(fd);
+  std::optional<Frame> frame = next_frame(*source);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->origin, "slow.png");
+  EXPECT_FALSE(frame->failure) << frame->failure->what();
+}
+
+// Issue 11: quarantine overwrote inputs of the same name; kept inputs likewise in done/.
+TEST(WatchSource, QuarantineAndDoneNeverReplaceEarlierInputs) {
+  Folders f;
+  WatchOptions o = f.options();
+  o.keep = true;
+  const auto source = make_watch_source(o);
+  for (int round = 0; round < 2; ++round) {
+    test::write_text(f.dir / "inbox" / "bad.png", "not an image " + std::to_string(round));
+    std::optional<Frame> bad = next_frame(*source);
+    ASSERT_TRUE(bad);
+    ASSERT_TRUE(bad->failure);
+    source->quarantine(*bad, "bad.png");  // round 1: a name that is taken by now
+    test::drop_into(f.dir / "inbox", "good.png", round + 1);
+    std::optional<Frame> good = next_frame(*source);
+    ASSERT_TRUE(good);
+    source->acknowledge(*good, FrameOutcome::published);
+  }
+  EXPECT_EQ(names(f.dir / "failed"), (std::vector<std::string>{"bad.png", "bad.png~1"}));
+  EXPECT_EQ(names(f.dir / "done"), (std::vector<std::string>{"good.png", "good.png~1"}));
+}
+
+TEST(WatchSource, InboxInsideTheSpoolIsRefused) {
+  Folders f;
+  for (const char* inbox : {"", "out", "processing", "failed/x"}) {
+    WatchOptions o = f.options();
+    o.inbox = f.dir / inbox;
+    EXPECT_EQ(test::thrown_kind([&] { make_watch_source(o); }), ErrorKind::config) << inbox;
+  }
 }
 
 TEST(WatchSource, SymlinksAreNotFollowedAndBadFilesAreFailedFrames) {
@@ -167,7 +242,9 @@ TEST(WatchSource, SymlinksAreNotFollowedAndBadFilesAreFailedFrames) {
   }
   EXPECT_NE(std::string(frames["link.png"].failure->what()).find("symbolic link"),
             std::string::npos);
-  EXPECT_TRUE(std::filesystem::is_symlink(f.dir / "failed" / "link.png"));
+  // Issue 11: the link itself went to failed/, where a consumer may follow it.
+  EXPECT_EQ(names(f.dir / "failed"), (std::vector<std::string>{"text.png", "zero.png"}));
+  EXPECT_FALSE(std::filesystem::exists(f.dir / "processing" / "link.png"));
   EXPECT_TRUE(std::filesystem::exists(f.dir / "target.png"));
   EXPECT_TRUE(std::filesystem::is_directory(f.dir / "inbox" / "folder"));  // folders are left
 }

@@ -57,7 +57,8 @@ inline void write_disc(const fs::path& path, int n, int size = 160) {
 
 // Writers are expected to write-then-rename; tests do the same so no half file is ever seen.
 inline void drop_into(const fs::path& inbox, const std::string& name, int n, int size = 160) {
-  const fs::path part = inbox / ("." + name + ".part.png");
+  // A short writer name, so that inputs of names up to NAME_MAX can be dropped.
+  const fs::path part = inbox / ".incoming.part.png";
   write_disc(part, n, size);
   fs::rename(part, inbox / name);
 }

@@ -191,14 +191,15 @@ TEST(Shadescand, WatchPublishesGoodInputsAndQuarantinesTheRest) {
   EXPECT_EQ(names(spool / "done"),
             (std::vector<std::string>{"good1.png", "good2.jpg", "good3.png"}));
   for (const std::string& n : bad) {
-    EXPECT_TRUE(fs::exists(fs::symlink_status(spool / "failed" / n))) << n;
+    // Regular files are quarantined; a link is removed, its record kept (issue 11).
+    EXPECT_EQ(fs::exists(fs::symlink_status(spool / "failed" / n)), n != "link.png") << n;
     const nlohmann::json why = read_json(spool / "failed" / (n + ".json"));
     EXPECT_FALSE(why["ok"].get<bool>());
     EXPECT_EQ(why["input"], n);
     EXPECT_EQ(why["error_kind"], "bad_input") << why.dump();
     EXPECT_FALSE(why["error"].get<std::string>().empty());
   }
-  EXPECT_TRUE(fs::is_symlink(spool / "failed" / "link.png"));  // moved, never followed
+  EXPECT_FALSE(fs::exists(fs::symlink_status(spool / "failed" / "link.png")));  // never followed
   EXPECT_TRUE(fs::exists(dir / "outside.png"));
   // Ignored names stay where the writer left them.
   EXPECT_EQ(names(inbox),

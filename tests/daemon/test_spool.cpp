@@ -1,5 +1,9 @@
 // The spool protocol in-process: publish order and content, replace, retention, clean start.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 #include "base/error.hpp"
 #include "daemon/spool.hpp"
@@ -86,17 +90,82 @@ TEST(Spool, FailureRecordHasNoModelFiles) {
   EXPECT_EQ(test::read_json(spool.failed() / (longest.substr(0, 240) + ".json"))["input"], longest);
 }
 
-TEST(Spool, RetainRemovesTheOldestRecordsAndTheirFiles) {
+// Issue 11: retention went by the ID, i.e. by the input's mtime, which its writer sets: an input
+// dated in the past was deleted at once, one dated in the future never. By publish order now.
+TEST(Spool, RetainRemovesTheRecordsPublishedFirstAndTheirFiles) {
+  TempDir dir;
+  const Model model = disc_model();
+  {
+    Spool spool(dir / "spool");
+    for (const char* id : {"20260103-c", "20260101-a", "20260102-b"})
+      spool.publish(result(id, &model), {"om"}, {});
+    spool.retain(0);  // unlimited
+    EXPECT_EQ(spool.records(), 3u);
+    spool.retain(2);
+    EXPECT_EQ(names(spool.out()), (std::vector<std::string>{"20260101-a.json", "20260101-a.om",
+                                                            "20260102-b.json", "20260102-b.om"}));
+    spool.publish(result("20260101-a", &model), {"om"}, {});  // again: now the newest
+  }
+  // A restart orders the records it finds by when they were written.
+  Spool spool(dir / "spool");
+  spool.publish(result("19990101-old", &model), {"om"}, {});
+  spool.retain(2);
+  EXPECT_EQ(names(spool.out(), ".json"),
+            (std::vector<std::string>{"19990101-old.json", "20260101-a.json"}));
+}
+
+// Issue 11: quarantine overwrote on name collisions; nothing in failed/ is replaced now.
+TEST(Spool, FailureRecordsNeverReplaceEachOther) {
   TempDir dir;
   Spool spool(dir / "spool");
-  const Model model = disc_model();
-  for (const char* id : {"20260103-c", "20260101-a", "20260102-b"})
-    spool.publish(result(id, &model), {"om"}, {});
-  spool.retain(0);  // unlimited
-  EXPECT_EQ(spool.records(), 3u);
-  spool.retain(2);
-  EXPECT_EQ(names(spool.out()), (std::vector<std::string>{"20260102-b.json", "20260102-b.om",
-                                                          "20260103-c.json", "20260103-c.om"}));
+  EXPECT_EQ(spool.write_failure("a", result("id-1", nullptr, "a")), "a");
+  test::write_text(spool.failed() / "a", "the input");  // as the watch source moves it
+  // An input named like the first one's record, then the same name again.
+  EXPECT_EQ(spool.write_failure("a.json", result("id-2", nullptr, "a.json")), "a.json~1");
+  EXPECT_EQ(spool.write_failure("a", result("id-3", nullptr, "a")), "a~1");
+  const std::string long_a = std::string(250, 'x') + "a", long_b = std::string(250, 'x') + "b";
+  const std::string first = spool.write_failure(long_a, result("id-4", nullptr, long_a));
+  const std::string second = spool.write_failure(long_b, result("id-5", nullptr, long_b));
+  EXPECT_NE(first, second);
+  EXPECT_LE(second.size() + 5, 255u);
+  EXPECT_EQ(test::read_json(spool.failed() / "a.json")["input"], "a");
+  EXPECT_EQ(test::read_json(spool.failed() / "a.json~1.json")["input"], "a.json");
+  EXPECT_EQ(test::read_json(spool.failed() / "a~1.json")["quarantined_as"], "a~1");
+  EXPECT_EQ(test::read_json(spool.failed() / (second + ".json"))["input"], long_b);
+  EXPECT_EQ(names(spool.failed()).size(), 6u);
+}
+
+// Root writes through permissions, so for root the folder is made immutable (chattr +i).
+bool set_unwritable(const std::filesystem::path& dir, bool on) {
+  if (::geteuid() != 0) {
+    std::filesystem::permissions(
+        dir, on ? std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec
+                : std::filesystem::perms::owner_all);
+    return true;
+  }
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return false;
+  int flags = 0;
+  bool ok = ::ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
+  flags = on ? flags | FS_IMMUTABLE_FL : flags & ~FS_IMMUTABLE_FL;
+  ok = ok && ::ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
+  ::close(fd);
+  return ok;
+}
+
+// Issue 11 (low): a spool that cannot be written signalled READY and claimed nothing.
+TEST(Spool, UnwritableSpoolRefusedAtStart) {
+  TempDir dir;
+  { Spool spool(dir / "spool"); }
+  if (!set_unwritable(dir / "spool" / "tmp", true)) GTEST_SKIP() << "no chattr +i here";
+  std::string msg;
+  try {
+    Spool spool(dir / "spool");
+  } catch (const Error& e) {
+    msg = e.what();
+  }
+  set_unwritable(dir / "spool" / "tmp", false);
+  EXPECT_NE(msg.find("tmp"), std::string::npos) << msg;
 }
 
 TEST(Spool, UnwritableFormatLeavesNothingBehind) {

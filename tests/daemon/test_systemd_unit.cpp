@@ -42,11 +42,13 @@ TEST(SystemdUnit, ExposureIsAtMostOnePointFive) {
 
 TEST(SystemdUnit, VerifyIsClean) {
   if (!have_systemd_analyze()) GTEST_SKIP() << "systemd-analyze is not installed";
-  // verify wants ExecStart to exist: point it at the binary just built.
+  // verify wants ExecStart and ExecReload to exist: point them at the binary just built.
   TempDir dir;
   std::string text = read_file(unit());
   const std::string installed = "/usr/sbin/shadescand";
-  text.replace(text.find(installed), installed.size(), daemon_binary().string());
+  for (std::size_t at = text.find(installed); at != std::string::npos;
+       at = text.find(installed, at + 1))
+    text.replace(at, installed.size(), daemon_binary().string());
   write_text(dir / "shadescand.service", text);
   const CommandResult r =
       run("systemd-analyze verify '" + (dir / "shadescand.service").string() + "'");
@@ -60,7 +62,7 @@ TEST(SystemdUnit, HasTheDirectivesTheIssueAsksFor) {
        {"Type=notify", "WatchdogSec=", "Restart=on-failure", "User=shadescan",
         "SupplementaryGroups=video", "DeviceAllow=char-video4linux rw", "ProtectSystem=strict",
         "ReadWritePaths=/var/spool/shadescan", "NoNewPrivileges=yes",
-        "SystemCallFilter=", "Environment=OPENCV_IO_MAX_IMAGE_PIXELS="})
+        "SystemCallFilter=", "ExecReload=/usr/sbin/shadescand --reload $MAINPID"})
     EXPECT_NE(text.find(line), std::string::npos) << line;
 }
 

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <zlib.h>
+
 #include "base/error.hpp"
 #include "io/image_decode.hpp"
 #include "support/error_kind.hpp"
@@ -91,41 +93,6 @@ TEST(ImageHeader, JpegBaselineAndProgressive) {
   expect_header(encode(".jpg", gradient(), {cv::IMWRITE_JPEG_PROGRESSIVE, 1}), "jpeg", W, H);
 }
 
-TEST(ImageHeader, Bmp) { expect_header(encode(".bmp", gradient()), "bmp", W, H); }
-
-TEST(ImageHeader, PnmBinaryAndPlain) {
-  expect_header(encode(".ppm", gradient()), "pnm", W, H);
-  cv::Mat grey(H, W, CV_8UC1, cv::Scalar(9));
-  expect_header(encode(".pgm", grey), "pnm", W, H);
-  expect_header(encode(".pgm", grey, {cv::IMWRITE_PXM_BINARY, 0}), "pnm", W, H);  // P2
-}
-
-TEST(ImageHeader, PnmWithComments) {
-  const std::string text = "P6\n# made by hand\n  37 # width\n23\n# maxval next\n255\n";
-  Bytes b(text.begin(), text.end());
-  b.resize(b.size() + W * H * 3, 0x40);
-  expect_header(b, "pnm", W, H);
-  // And OpenCV agrees the header ends where we think: the raster decodes.
-  const cv::Mat m = decode_image(b, limit);
-  ASSERT_EQ(m.size(), cv::Size(W, H));
-  EXPECT_EQ(m.at<cv::Vec3b>(5, 5), cv::Vec3b(0x40, 0x40, 0x40));
-}
-
-TEST(ImageHeader, TiffLittleEndianFromEncoder) {
-  expect_header(encode(".tiff", gradient()), "tiff", W, H);
-}
-
-TEST(ImageHeader, TiffBigEndianShortAndLong) {
-  // "MM", IFD at 8 with two entries: ImageWidth as SHORT, ImageLength as LONG.
-  Bytes b = {'M', 'M', 0, 42};
-  put_be32(b, 8);
-  put_be16(b, 2);
-  put_be16(b, 256), put_be16(b, 3), put_be32(b, 1), put_be16(b, 1234), put_be16(b, 0);
-  put_be16(b, 257), put_be16(b, 4), put_be32(b, 1), put_be32(b, 70000);
-  put_be32(b, 0);
-  expect_header(b, "tiff", 1234, 70000);
-}
-
 TEST(ImageHeader, WebpLossyLosslessExtended) {
   expect_header(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 80}), "webp", W, H);
   // Quality above 100 selects lossless (VP8L); lossy with alpha writes VP8X (libwebp).
@@ -133,11 +100,17 @@ TEST(ImageHeader, WebpLossyLosslessExtended) {
   expect_header(encode(".webp", gradient(CV_8UC4), {cv::IMWRITE_WEBP_QUALITY, 80}), "webp", W, H);
 }
 
-TEST(ImageHeader, WebpChunkKindsAreAllCovered) {
-  const auto chunk = [](const Bytes& b) { return std::string(b.begin() + 12, b.begin() + 16); };
-  EXPECT_EQ(chunk(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 80})), "VP8 ");
-  EXPECT_EQ(chunk(encode(".webp", gradient(), {cv::IMWRITE_WEBP_QUALITY, 101})), "VP8L");
-  EXPECT_EQ(chunk(encode(".webp", gradient(CV_8UC4), {cv::IMWRITE_WEBP_QUALITY, 80})), "VP8X");
+// Issue 10: only what the codec libraries read safely; the rest is refused by name.
+TEST(ImageHeader, OtherFormatsRefusedByName) {
+  for (const auto& [ext, name] : std::vector<std::pair<std::string, std::string>>{
+           {".bmp", "BMP"}, {".ppm", "PNM"}, {".pgm", "PNM"}, {".tiff", "TIFF"}}) {
+    std::string msg;
+    const cv::Mat picture = ext == ".pgm" ? cv::Mat(H, W, CV_8UC1, cv::Scalar(9)) : gradient();
+    EXPECT_EQ(test::thrown_kind([&] { decode_image(encode(ext, picture), limit); }, &msg),
+              ErrorKind::bad_input)
+        << ext;
+    EXPECT_NE(msg.find("unsupported image format: " + name), std::string::npos) << msg;
+  }
 }
 
 TEST(ImageHeader, NonImagesAreBadInput) {
@@ -171,7 +144,8 @@ Bytes huge_png_header() {
   put_be32(b, 10000);
   put_be32(b, 6000);
   for (unsigned char c : {8, 2, 0, 0, 0}) b.push_back(c);  // 8-bit RGB
-  put_be32(b, 0);                                          // CRC, never checked by the header
+  // libpng checks the CRC of IHDR, over the chunk type and data.
+  put_be32(b, static_cast<unsigned>(::crc32(0, b.data() + 12, 17)));
   return b;
 }
 
@@ -191,10 +165,17 @@ TEST(DecodeImage, LimitIsInclusive) {
   EXPECT_EQ(test::thrown_kind([&] { decode_image(b, W * H - 1); }), ErrorKind::bad_input);
 }
 
+// Large enough that half the file ends in the pixel data, not in the header's tables.
+cv::Mat noisy(int w = 320, int h = 240) {
+  cv::Mat m(h, w, CV_8UC3);
+  cv::randu(m, cv::Scalar::all(0), cv::Scalar::all(255));
+  return m;
+}
+
 TEST(DecodeImage, TruncatedFilesRefused) {
-  for (const std::string ext : {".png", ".jpg", ".bmp", ".ppm", ".webp"}) {
-    const Bytes whole = encode(ext, gradient());
-    ASSERT_EQ(decode_image(whole, limit).size(), cv::Size(W, H)) << ext;
+  for (const std::string ext : {".png", ".jpg", ".webp"}) {
+    const Bytes whole = encode(ext, noisy());
+    ASSERT_EQ(decode_image(whole, limit).size(), cv::Size(320, 240)) << ext;
     const Bytes half(whole.begin(), whole.begin() + static_cast<long>(whole.size() / 2));
     std::string msg;
     EXPECT_EQ(test::thrown_kind([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input)
@@ -203,44 +184,35 @@ TEST(DecodeImage, TruncatedFilesRefused) {
   }
 }
 
-// An uncompressed 8-bit grey TIFF with its IFD first and the strip after it, as cameras write
-// them (OpenCV puts the IFD last, so cutting its files only ever cuts the header).
-Bytes tiff_grey(int w, int h, unsigned char value) {
-  Bytes b = {'I', 'I', 42, 0, 8, 0, 0, 0};
-  const auto le16 = [&](unsigned v) {
-    b.push_back(static_cast<unsigned char>(v));
-    b.push_back(static_cast<unsigned char>(v >> 8));
-  };
-  const auto le32 = [&](unsigned v) { le16(v & 0xFFFF), le16(v >> 16); };
-  const unsigned entries = 9, data = 8 + 2 + entries * 12 + 4;
-  const auto entry = [&](unsigned tag, unsigned type, unsigned value) {
-    le16(tag), le16(type), le32(1);
-    type == 3 ? (le16(value), le16(0)) : le32(value);
-  };
-  le16(entries);
-  entry(256, 3, w);                             // ImageWidth
-  entry(257, 3, h);                             // ImageLength
-  entry(258, 3, 8);                             // BitsPerSample
-  entry(259, 3, 1);                             // Compression: none
-  entry(262, 3, 1);                             // PhotometricInterpretation: black is zero
-  entry(273, 4, data);                          // StripOffsets
-  entry(277, 3, 1);                             // SamplesPerPixel
-  entry(278, 3, h);                             // RowsPerStrip: one strip
-  entry(279, 4, static_cast<unsigned>(w * h));  // StripByteCounts
-  le32(0);                                      // no next IFD
-  b.resize(data + static_cast<std::size_t>(w * h), value);
-  return b;
+// Issue 11: a truncated JPEG with FF D9 appended decoded half grey and was published; a
+// progressive JPEG that repeats a scan cost a minute of CPU. libjpeg only warns about both.
+TEST(DecodeImage, JpegWarningsFailTheDecode) {
+  const Bytes whole = encode(".jpg", noisy());
+  Bytes cut(whole.begin(), whole.begin() + static_cast<long>(whole.size() / 2));
+  cut.push_back(0xFF);
+  cut.push_back(0xD9);
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(cut, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("jpeg"), std::string::npos) << msg;
 }
 
-TEST(DecodeImage, TiffWithMissingStripRefused) {
-  const Bytes whole = tiff_grey(W, H, 99);
-  const cv::Mat m = decode_image(whole, limit);  // the hand-made file is valid
-  ASSERT_EQ(m.size(), cv::Size(W, H));
-  EXPECT_EQ(m.at<cv::Vec3b>(7, 7), cv::Vec3b(99, 99, 99));
-  const Bytes half(whole.begin(), whole.end() - W * H / 2);
+// The smallest AC scan of a progressive JPEG, repeated until the file has over 500 scans.
+TEST(DecodeImage, ProgressiveJpegWithRepeatedScansRefused) {
+  const Bytes good = encode(".jpg", noisy(64, 48), {cv::IMWRITE_JPEG_PROGRESSIVE, 1});
+  ASSERT_EQ(decode_image(good, limit).size(), cv::Size(64, 48));
+  // Find the last SOS segment; its scan runs up to the EOI at the end.
+  std::size_t last_sos = 0;
+  for (std::size_t i = 2; i + 1 < good.size(); ++i)
+    if (good[i] == 0xFF && good[i + 1] == 0xDA) last_sos = i;
+  ASSERT_GT(last_sos, 0u);
+  const Bytes scan(good.begin() + static_cast<long>(last_sos), good.end() - 2);
+  Bytes bomb(good.begin(), good.end() - 2);
+  for (int i = 0; i < 600; ++i) bomb.insert(bomb.end(), scan.begin(), scan.end());
+  bomb.push_back(0xFF);
+  bomb.push_back(0xD9);
   std::string msg;
-  EXPECT_EQ(test::thrown_kind([&] { decode_image(half, limit); }, &msg), ErrorKind::bad_input);
-  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  EXPECT_EQ(test::thrown_kind([&] { decode_image(bomb, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("jpeg"), std::string::npos) << msg;
 }
 
 TEST(DecodeImage, PngMissingOnlyIendRefused) {

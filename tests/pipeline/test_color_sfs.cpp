@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/reconstruct.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
 
 namespace shadescan {
@@ -108,6 +109,48 @@ TEST(ColorSfs, SampleDepthReadsTheGridAtFullResolutionPixels) {
   EXPECT_DOUBLE_EQ(sample_depth(grid, {6, 3}, 2), 12.5);
   EXPECT_DOUBLE_EQ(sample_depth(grid, {0, 0}, 2), 0.0);   // clamped at the edge
   EXPECT_DOUBLE_EQ(sample_depth(grid, {2, 1}, 1), 12.0);  // factor 1: the pixel itself
+}
+
+TEST(ColorSfs, SampleLabelMapsFullResolutionPixelsOntoTheGrid) {
+  cv::Mat grid(3, 4, CV_8U);
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 4; ++x)
+      grid.at<unsigned char>(y, x) = static_cast<unsigned char>(10 * y + x);
+  }
+  EXPECT_EQ(sample_label(grid, {5, 3}, 2), 12);
+  EXPECT_EQ(sample_label(grid, {7, 5}, 2), 23);
+  EXPECT_EQ(sample_label(grid, {9, 99}, 2), 23);  // beyond the grid: its last cell, never past it
+  EXPECT_EQ(sample_label(grid, {2, 1}, 1), 12);
+}
+
+// Issue 11: the material label image is solved at sfs_downsample resolution and was indexed with
+// full-resolution pixels (heap read past the end; valgrind: 1,214 errors on sphere-plate).
+// A disc painted red on the left, blue on the right: every vertex takes its own half's paint.
+TEST(ColorSfs, VertexMaterialsComeFromTheirOwnPixels) {
+  cv::Mat image(240, 320, CV_8UC3, cv::Scalar(235, 235, 235));
+  cv::circle(image, {160, 120}, 90, cv::Scalar(40, 40, 200), cv::FILLED);
+  cv::Mat right = image(cv::Rect(160, 0, 160, 240));
+  cv::Mat disc_right;
+  cv::inRange(right, cv::Scalar(40, 40, 200), cv::Scalar(40, 40, 200), disc_right);
+  right.setTo(cv::Scalar(200, 60, 40), disc_right);
+  Params params;
+  params.mode = "color-sfs";
+  params.sfs_downsample = 4;
+  const Reconstruction r = reconstruct(image, params);
+  ASSERT_EQ(r.clusters.label.size(), r.pixels.size());
+  ASSERT_GE(r.clusters.sizes.size(), 2u);
+  int left_label = -1, right_label = -1, wrong = 0, counted = 0;
+  for (std::size_t i = 0; i < r.pixels.size(); ++i) {
+    const cv::Point p = r.pixels[i];
+    if (std::abs(p.x - 160) < 12 || std::hypot(p.x - 160, p.y - 120) > 80) continue;  // borders
+    int& expected = p.x < 160 ? left_label : right_label;
+    if (expected < 0) expected = r.clusters.label[i];
+    wrong += r.clusters.label[i] != expected;
+    ++counted;
+  }
+  EXPECT_GT(counted, 50);
+  EXPECT_NE(left_label, right_label);
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(RimSeeds, APartWithNoRimIsSeededAllRound) {

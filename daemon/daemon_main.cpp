@@ -1,4 +1,8 @@
-// shadescand: arguments, configuration, spool, source, loop, exit code — in that order.
+// shadescand's body, in the module the launcher (launcher.cpp) loads: arguments,
+// configuration, spool, source, loop, exit code — in that order.
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <iostream>
 #include <variant>
 
@@ -21,12 +25,19 @@ int exit_code(const shadescan::Error& e) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+extern "C" [[gnu::visibility("default")]] int shadescand_main(int argc, char** argv) {
   using namespace shadescan;
   keep_frame_memory();  // every frame reuses the last one's buffers instead of faulting them in
   const std::variant<DaemonArgs, int> parsed = parse_args(argc, argv);
   if (const int* code = std::get_if<int>(&parsed)) return *code;
   const DaemonArgs& args = std::get<DaemonArgs>(parsed);
+  if (args.reload_pid > 0) {
+    if (::kill(args.reload_pid, SIGHUP) == 0) return 0;
+    const int err = errno;
+    log(LogLevel::error,
+        "shadescand: --reload " + std::to_string(args.reload_pid) + ": " + std::strerror(err));
+    return 1;
+  }
   try {
     // Before any thread exists, so that every thread inherits the blocked signals.
     SignalFd signals;
