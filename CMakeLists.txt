@@ -10,6 +10,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# One version for every program's --version.
+add_compile_definitions(SHADESCAN_VERSION="${PROJECT_VERSION}")
 
 option(SHADESCAN_WERROR "treat compiler warnings in shadescan's own code as errors" ON)
 # A comma-separated list for -fsanitize= (e.g. address,undefined), applied to every target.

@@ -12,15 +12,16 @@ namespace shadescan {
 
 namespace fs = std::filesystem;
 
-fs::path module_path(const char* override_env, std::string_view build_dir, const char* build_path,
-                     const char* name) {
-  if (const char* path = std::getenv(override_env); path && *path) return path;
+fs::path module_path(std::string_view name, std::string_view build_dir,
+                     std::string_view build_module_dir) {
+  if (const char* dir = std::getenv("SHADESCAN_MODULE_DIR"); dir && *dir)
+    return fs::path(dir) / name;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   const std::string text = exe.string();
   if (!ec && text.size() > build_dir.size() && text.starts_with(build_dir) &&
       text[build_dir.size()] == '/')
-    return build_path;
+    return fs::path(build_module_dir) / name;
   return (exe.parent_path() / installed_module_dir / name).lexically_normal();
 }
 

@@ -12,12 +12,12 @@ namespace shadescan {
 // <prefix>/sbin), so an installation works wherever its prefix is.
 inline constexpr const char* installed_module_dir = "../lib/shadescan";
 
-// The module to load: `build_path` for a program run from the build tree (its executable lies
-// under `build_dir`), else `name` in installed_module_dir beside the executable, never the
-// other way round: a module of another build is an ABI mismatch. The environment variable
-// `override_env`, when set, wins.
-std::filesystem::path module_path(const char* override_env, std::string_view build_dir,
-                                  const char* build_path, const char* name);
+// Where the module file `name` is: in `build_module_dir` for a program run from the build tree
+// (its executable lies under `build_dir`), else in installed_module_dir beside the executable,
+// never the other way round: a module of another build is an ABI mismatch. The environment
+// variable SHADESCAN_MODULE_DIR, when set, names the folder instead.
+std::filesystem::path module_path(std::string_view name, std::string_view build_dir,
+                                  std::string_view build_module_dir);
 
 // dlopen (RTLD_NOW | RTLD_LOCAL, never unloaded), then dlsym. Throws Error(io) naming the module
 // and saying what dlerror said.

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <opencv2/core.hpp>
 
@@ -12,7 +13,12 @@
 #include "pipeline/paper/flat_regions.hpp"
 #include "pipeline/paper/median_smooth.hpp"
 #include "pipeline/paper/vertices.hpp"
+#include "pipeline/pixel_values.hpp"
 #include "pipeline/reconstruct.hpp"
+#include "pipeline/sfs/albedo.hpp"
+#include "pipeline/sfs/color_sfs.hpp"
+#include "pipeline/sfs/eikonal.hpp"
+#include "pipeline/sfs/materials.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan {
@@ -93,10 +99,94 @@ void BM_BuildModel(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(build_model(r));
 }
 
+// color-sfs works on every sfs_downsample-th pixel: its parts are timed on that grid, taken here
+// as color_sfs() takes it (the middle pixel of each cell), outside the timed loop.
+cv::Mat every_nth(const cv::Mat& image, int f) {
+  const cv::Size small((image.cols + f - 1) / f, (image.rows + f - 1) / f);
+  cv::Mat out(small, image.type());
+  for (int y = 0; y < small.height; ++y) {
+    for (int x = 0; x < small.width; ++x) {
+      const cv::Point from(std::min(x * f + f / 2, image.cols - 1),
+                           std::min(y * f + f / 2, image.rows - 1));
+      image(cv::Rect(from, cv::Size(1, 1))).copyTo(out(cv::Rect(x, y, 1, 1)));
+    }
+  }
+  return out;
+}
+
+struct SfsGrid {
+  cv::Mat bgr, mask, value;
+  ShadingDepth solved;  // the whole solve once, for the inputs of the later parts
+  cv::Mat seeds, speed;
+};
+
+const SfsGrid& sfs_grid(int height) {
+  auto make = [](int h) {
+    const Params p;
+    SfsGrid g;
+    g.bgr = every_nth(scene(h).image, p.sfs_downsample);
+    g.mask = every_nth(reference(h).outline.mask, p.sfs_downsample);
+    g.value = value_image(g.bgr);
+    g.solved = color_sfs(scene(h).image, reference(h).outline.mask, p);
+    g.seeds = rim_seeds(g.solved.shading, g.mask, p.sfs_rim_shading);
+    g.speed = cv::Mat(g.solved.shading.size(), CV_32F);
+    for (int y = 0; y < g.speed.rows; ++y) {
+      for (int x = 0; x < g.speed.cols; ++x) {
+        const double c = std::max(static_cast<double>(g.solved.shading.at<float>(y, x)), 0.02);
+        g.speed.at<float>(y, x) = static_cast<float>(std::sqrt(1.0 / (c * c) - 1.0));
+      }
+    }
+    return g;
+  };
+  static const SfsGrid vga = make(480);
+  static const SfsGrid hd = make(1080);
+  return height == 480 ? vga : hd;
+}
+
+void BM_SfsMaterials(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  const Params p;
+  MaterialOptions o;
+  o.max_materials = p.sfs_materials;
+  o.tolerance = p.sfs_chroma_tolerance;
+  o.samples = p.kmeans_samples;
+  o.seed = p.kmeans_seed;
+  for (auto _ : state) benchmark::DoNotOptimize(segment_materials(g.bgr, g.mask, o));
+  state.counters["materials"] = static_cast<double>(g.solved.albedo.size());
+}
+
+void BM_SfsAlbedo(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(material_albedo(g.value, g.mask, g.solved.materials, 99));
+  }
+}
+
+void BM_SfsRimSeeds(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(rim_seeds(g.solved.shading, g.mask, 0.5));
+}
+
+void BM_FastMarching(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  const double f = Params{}.sfs_downsample;
+  for (auto _ : state) benchmark::DoNotOptimize(fast_marching(g.speed, g.mask, g.seeds, f));
+  state.counters["pixels"] = cv::countNonZero(g.mask);
+}
+
+// The whole color-sfs stage (grid, paints, albedo, shading and its fill, rims, fast marching).
+void BM_ColorSfs(benchmark::State& state) {
+  const auto& s = scene(static_cast<int>(state.range(0)));
+  const auto& r = reference(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(color_sfs(s.image, r.outline.mask, Params{}));
+}
+
+const char* const kModes[] = {"paper", "value", "color-sfs"};
+
 void BM_Reconstruct(benchmark::State& state) {
   const auto& s = scene(static_cast<int>(state.range(0)));
   Params p;
-  p.mode = state.range(1) == 0 ? "paper" : "value";
+  p.mode = kModes[state.range(1)];
   for (auto _ : state) benchmark::DoNotOptimize(build_model(reconstruct(s.image, p)));
   state.SetLabel(p.mode);
 }
@@ -119,11 +209,13 @@ BENCHMARK(BM_FlatRegions) SIZES;
 BENCHMARK(BM_Cutting) SIZES;
 BENCHMARK(BM_MedianSmooth) SIZES;
 BENCHMARK(BM_BuildModel) SIZES;
+BENCHMARK(BM_SfsMaterials) SIZES;
+BENCHMARK(BM_SfsAlbedo) SIZES;
+BENCHMARK(BM_SfsRimSeeds) SIZES;
+BENCHMARK(BM_FastMarching) SIZES;
+BENCHMARK(BM_ColorSfs) SIZES;
 BENCHMARK(BM_Reconstruct)
-    ->Args({480, 0})
-    ->Args({480, 1})
-    ->Args({1080, 0})
-    ->Args({1080, 1})
+    ->ArgsProduct({{480, 1080}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ComputeStatistics("min", least);

@@ -9,7 +9,7 @@ shadescan_library(shadescan_capture
   PRIVATE shadescan_images ${CMAKE_DL_LIBS})
 target_compile_definitions(shadescan_capture PRIVATE
   SHADESCAN_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  SHADESCAN_VIDEO_MODULE_BUILD="${CMAKE_CURRENT_BINARY_DIR}/shadescan_video.so")
+  SHADESCAN_MODULE_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 
 # Video replay through OpenCV's videoio, loaded with dlopen only when a video is replayed
 # (video_reader.hpp): no program links videoio, so none pays its 243 libraries at start.

@@ -22,10 +22,9 @@ OpenFunction load() {
   if (failure.empty()) {
     try {
       // Never unloaded: GStreamer and ffmpeg keep threads and atexit handlers of their own.
-      open = reinterpret_cast<OpenFunction>(
-          module_symbol(module_path("SHADESCAN_VIDEO_MODULE", SHADESCAN_BUILD_DIR,
-                                    SHADESCAN_VIDEO_MODULE_BUILD, "shadescan_video.so"),
-                        "shadescan_video_open"));
+      open = reinterpret_cast<OpenFunction>(module_symbol(
+          module_path("shadescan_video.so", SHADESCAN_BUILD_DIR, SHADESCAN_MODULE_BUILD_DIR),
+          "shadescan_video_open"));
     } catch (const Error& e) {
       failure = std::string("video replay: ") + e.what();
     }

@@ -19,8 +19,7 @@ class VideoReader {
 };
 
 // Throws Error(io) when the module cannot be loaded, Error(bad_input) when the file cannot be
-// opened as a video. The module is looked for beside the build (for the build tree's programs)
-// or where it is installed; SHADESCAN_VIDEO_MODULE names another path.
+// opened as a video. The module is found as base/module.hpp says.
 std::unique_ptr<VideoReader> open_video(const std::filesystem::path& path);
 
 }  // namespace shadescan

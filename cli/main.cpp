@@ -1,56 +1,65 @@
-// shadescan: the command-line front of the pipeline. No logic lives here that the libraries lack.
-
+// shadescan, the executable: finds the subcommand and loads its module. Each subcommand lives in
+// a module of its own (cli/CMakeLists.txt) linking only what it needs, so that `--version`
+// costs the C++ runtime alone, `reconstruct` the pipeline and codecs (not libcamera, not
+// OpenCV's imgcodecs with its 139 libraries), and `devices` libcamera.
 #include <CLI/CLI.hpp>
+#include <cstring>
 #include <iostream>
+#include <string>
 
-#include "base/error.hpp"
-#include "commands.hpp"
+#include "base/module.hpp"
 
 namespace {
 
-// Documented in README.md; scripts depend on them.
-int exit_code(shadescan::ErrorKind kind) {
-  switch (kind) {
-    case shadescan::ErrorKind::usage:
-      return 2;
-    case shadescan::ErrorKind::config:
-      return 2;
-    case shadescan::ErrorKind::bad_input:
-      return 3;
-    case shadescan::ErrorKind::no_object:
-      return 4;
-    case shadescan::ErrorKind::io:
-      return 5;
-    case shadescan::ErrorKind::device:
-      return 6;
-    case shadescan::ErrorKind::internal:
-      return 1;
+struct Command {
+  const char* name;
+  const char* summary;  // as the module's own --help says it
+};
+
+constexpr Command commands[] = {
+    {"reconstruct", "build a 3D model from one image"},
+    {"synth", "render a ground-truth Lambertian scene"},
+    {"eval", "run every mode on every ground-truth scene and score it against the true depth"},
+    {"render", "draw a model as a picture (orthographic, z-buffered, vertex colours)"},
+    {"devices", "list V4L2 capture devices (formats, sizes) and libcamera cameras"},
+};
+
+using CommandMain = int (*)(int, char**);
+
+int run_module(const char* name, int argc, char** argv) {
+  const std::string file = std::string("shadescan_") + name + ".so";
+  try {
+    const auto command_main = reinterpret_cast<CommandMain>(shadescan::module_symbol(
+        shadescan::module_path(file, SHADESCAN_BUILD_DIR, SHADESCAN_MODULE_BUILD_DIR),
+        "shadescan_command_main"));
+    return command_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "shadescan: " << name << ": " << e.what() << '\n';
+    return 1;
   }
-  return 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The first argument that is not an option names the subcommand (no top-level option takes a
+  // value), so `shadescan reconstruct --help` is answered by the module that knows its options.
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '-') continue;
+    for (const Command& c : commands) {
+      if (std::strcmp(argv[i], c.name) == 0) return run_module(c.name, argc, argv);
+    }
+    break;
+  }
   CLI::App app{"shadescan: 3D models from single images (Sintunata & Aoki 2015)"};
+  app.set_version_flag("--version", std::string("shadescan ") + SHADESCAN_VERSION);
   app.require_subcommand(1);
-  shadescan::cli::add_reconstruct_command(app);
-  shadescan::cli::add_synth_command(app);
-  shadescan::cli::add_devices_command(app);
-  shadescan::cli::add_eval_command(app);
-  shadescan::cli::add_render_command(app);
+  for (const Command& c : commands) app.add_subcommand(c.name, c.summary);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // CLI11 maps --help to exit 0 and every real parse error to a non-zero code; ours is 2.
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
-  } catch (const shadescan::Error& e) {
-    std::cerr << "shadescan: " << e.what() << '\n';
-    return exit_code(e.kind());
-  } catch (const std::exception& e) {
-    std::cerr << "shadescan: internal error: " << e.what() << '\n';
-    return 1;
   }
-  return 0;
+  return 0;  // not reached: a known subcommand was run above
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -46,7 +47,10 @@ Params params_from(const ReconstructArgs& args) {
   return params;
 }
 
-std::vector<fs::path> publish(const Model& model, const fs::path& out, const cv::Mat& texture) {
+// `prepare` sees the final paths after the files are written and before any is renamed into
+// place: what may still fail (the --json summary) fails before OUT exists.
+void publish(const Model& model, const fs::path& out, const cv::Mat& texture,
+             const std::function<void(const std::vector<fs::path>&)>& prepare) {
   const std::string format = format_of(out);
   fs::path parent = out.parent_path();
   if (parent.empty()) parent = ".";
@@ -59,14 +63,11 @@ std::vector<fs::path> publish(const Model& model, const fs::path& out, const cv:
   // reader looking at OUT meanwhile) never sees a partial model.
   const TempDirectory staging(parent);
   const auto written = write_model(model, staging.path(), out.stem().string(), format, texture);
-  std::vector<fs::path> placed;
+  std::vector<fs::path> targets;
+  for (const fs::path& f : written) targets.push_back(parent / f.filename());
+  prepare(targets);
   // The model file goes last, so that its appearance means the .mtl and texture are there.
-  for (auto it = written.rbegin(); it != written.rend(); ++it) {
-    const fs::path target = parent / it->filename();
-    commit_file(*it, target);
-    placed.insert(placed.begin(), target);
-  }
-  return placed;
+  for (std::size_t i = written.size(); i-- > 0;) commit_file(written[i], targets[i]);
 }
 
 nlohmann::json summary(const Reconstruction& r, const Params& params,
@@ -106,8 +107,14 @@ void run(const ReconstructArgs& args) {
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-  const auto files = publish(model, args.output, image);
-  if (args.json) std::cout << summary(r, params, files, total_ms).dump(2) << '\n';
+  // Paths are bytes, JSON is UTF-8: an invalid sequence in a path becomes U+FFFD.
+  std::string json;
+  publish(model, args.output, image, [&](const std::vector<fs::path>& files) {
+    if (args.json)
+      json = summary(r, params, files, total_ms)
+                 .dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  });
+  if (args.json) std::cout << json << '\n';
   for (const auto& w : r.warnings) std::cerr << "shadescan: warning: " << w << '\n';
 }
 

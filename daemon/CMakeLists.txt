@@ -25,7 +25,7 @@ add_executable(shadescand launcher.cpp)
 target_link_libraries(shadescand PRIVATE shadescan_base shadescan_warnings)
 target_compile_definitions(shadescand PRIVATE
   SHADESCAN_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  SHADESCAN_DAEMON_MODULE_BUILD="${CMAKE_CURRENT_BINARY_DIR}/shadescand.so")
+  SHADESCAN_MODULE_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(shadescand shadescand_module)
 # The unit's ExecStart is /usr/sbin/shadescand: install with -DCMAKE_INSTALL_PREFIX=/usr, for
 # which GNUInstallDirs puts the configuration in /etc/shadescan (else <prefix>/etc/shadescan).

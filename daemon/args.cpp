@@ -20,7 +20,7 @@ std::variant<DaemonArgs, int> parse_args(int argc, char** argv) {
   app.add_option("--reload", args.reload_pid,
                  "send SIGHUP (reload the configuration) to the daemon with this PID and exit")
       ->check(CLI::PositiveNumber);
-  app.set_version_flag("--version", "shadescand 0.1.0");
+  app.set_version_flag("--version", std::string("shadescand ") + SHADESCAN_VERSION);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -110,11 +110,11 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  // A file cut short after IHDR still tells its size (and a size over the limit is the better
-  // message); its pixels are then refused as truncated.
+  // A file cut short or damaged after IHDR still tells its size (and a size over the limit is
+  // the better message, found without reading on); its pixels are then refused.
   ImageHeader header() {
     if (!read_header(r_)) {
-      if (!r_.ran_out || png_get_image_width(r_.png, r_.info) == 0) fail("header");
+      if (png_get_image_width(r_.png, r_.info) == 0) fail("header");
       r_.width = png_get_image_width(r_.png, r_.info);
       r_.height = png_get_image_height(r_.png, r_.info);
       cut_short_ = true;

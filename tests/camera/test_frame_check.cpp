@@ -83,5 +83,44 @@ TEST(FrameConvert, UndecodableMjpegIsBadInputNotACrash) {
   }
 }
 
+// Issue 11: a 21 KB frame claiming 7000x7000 took the daemon from 88 MB to 738 MB. A frame whose
+// own header differs from the negotiated size is refused before it is decompressed.
+TEST(FrameConvert, MjpegOfAnotherSizeThanTheStreamIsRefused) {
+  std::vector<unsigned char> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30)), jpeg));
+  RawFrame frame;
+  frame.fourcc = V4L2_PIX_FMT_MJPEG;
+  frame.width = 64;
+  frame.height = 48;
+  frame.bytes = jpeg;
+  EXPECT_EQ(to_bgr(frame).size(), cv::Size(64, 48));
+  frame.width = 32;  // the stream negotiated 32x24; the frame says 64x48
+  frame.height = 24;
+  try {
+    to_bgr(frame);
+    FAIL() << "decoded a frame of the wrong size";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::bad_input);
+    EXPECT_NE(std::string(e.what()).find("64x48"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 11: all 39 damaged camera frames were published, half grey: libjpeg only warns.
+TEST(FrameConvert, MjpegCutShortIsRefusedEvenWithAnEndMarker) {
+  cv::Mat noise(120, 160, CV_8UC3);
+  cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(255));
+  std::vector<unsigned char> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", noise, jpeg));
+  RawFrame frame;
+  frame.fourcc = V4L2_PIX_FMT_MJPEG;
+  frame.width = 160;
+  frame.height = 120;
+  frame.bytes.assign(jpeg.begin(), jpeg.begin() + static_cast<long>(jpeg.size() * 2 / 3));
+  frame.bytes.push_back(0xFF);
+  frame.bytes.push_back(0xD9);
+  EXPECT_FALSE(frame_defect(frame.fourcc, 160, 120, 0, frame.bytes));  // looks whole
+  EXPECT_THROW(to_bgr(frame), Error);
+}
+
 }  // namespace
 }  // namespace shadescan

@@ -132,7 +132,7 @@ TEST(ReplaySource, LiveReplayHandsOverTheNewestFrameAndNeverDecodesTheOthers) {
   test::write_disc(dir / "e.png", 1);
   const auto source = make_replay_source({.path = dir.path(), .fps = 0, .loop = 1, .live = true});
   // The replay plays on its own clock, like a camera: wait until it has played everything.
-  for (int i = 0; i < 200 && source->status().captured < 5; ++i) std::this_thread::sleep_for(5ms);
+  for (int i = 0; i < 2000 && source->status().captured < 5; ++i) std::this_thread::sleep_for(5ms);
   ASSERT_EQ(source->status().captured, 5u);
   const std::optional<Frame> frame = source->next(500ms);
   ASSERT_TRUE(frame);

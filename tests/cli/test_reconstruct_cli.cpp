@@ -82,6 +82,20 @@ TEST_F(ReconstructCli, OmModelMatchesTheJsonSummary) {
   }
 }
 
+// Issue 11 (low): --json with a non-UTF-8 output path wrote the model, then failed on the JSON.
+TEST_F(ReconstructCli, JsonWithANonUtf8OutputPathSucceeds) {
+  const auto out = dir_ /
+                   "mod\xff"
+                   "el.ply";
+  const auto r = run_shadescan({"reconstruct", image_.string(), "-o", out.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outputs"][0].get<std::string>(), (dir_ / "mod\xef\xbf\xbd"
+                                                        "el.ply")
+                                                    .string());
+  EXPECT_TRUE(fs::exists(out));
+}
+
 TEST_F(ReconstructCli, ModeAndSetChangeTheResult) {
   const auto a = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "a.om").string(),
                                 "--mode", "value", "--json"});

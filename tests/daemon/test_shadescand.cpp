@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <sstream>
 
 #include "support.hpp"
 
@@ -242,6 +243,29 @@ TEST(Shadescand, NonUtf8InputNamesAreQuarantinedAndTheDaemonGoesOn) {
   const nlohmann::json status = read_json(spool / "status.json");
   EXPECT_EQ(status["frames_published"], 2);
   EXPECT_EQ(status["frames_failed"], 1);
+}
+
+// Issue 11: a newline in an inbox name forged log lines at any priority, <0> included.
+TEST(Shadescand, InputNamesCannotForgeLogLines) {
+  TempDir dir;
+  const fs::path inbox = dir / "inbox", spool = dir / "spool";
+  fs::create_directories(inbox);
+  const std::string name = "evil\n<0>forged emergency\x1b[2J.png";
+  write_text(inbox / name, "not an image");
+  write_text(dir / "cfg.toml", watch_config(inbox, spool, "delete"));
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_TRUE(wait_until([&] { return !names(spool / "failed", ".json").empty(); }, 20s))
+      << daemon.log();
+  daemon.signal(SIGTERM);
+  ASSERT_TRUE(daemon.wait(5s));
+  const std::string log = daemon.log();
+  EXPECT_NE(log.find("evil\\x0a<0>forged emergency\\x1b[2J.png"), std::string::npos) << log;
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_TRUE(line.size() >= 3 && line[0] == '<' && line[2] == '>') << line;
+    EXPECT_FALSE(line.starts_with("<0>")) << line;
+    EXPECT_EQ(line.find('\x1b'), std::string::npos) << line;
+  }
 }
 
 TEST(Shadescand, SigtermMidStreamExitsZeroPromptlyWithNoPartialFiles) {

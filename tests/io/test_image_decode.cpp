@@ -307,6 +307,39 @@ TEST_F(ImageFile, HugeFileRefusedUnread) {
   EXPECT_NE(msg.find("limit"), std::string::npos) << msg;
 }
 
+// Issue 11: the whole file (up to 1 GiB) was read before the header was looked at; with memory
+// capped at 1.1 GB a 1 GB inbox file failed every start. The header is read first now, and a
+// file larger than any image of its size is refused from it.
+TEST_F(ImageFile, FileFarLargerThanItsImageIsRefusedFromTheHeader) {
+  const fs::path p = write("padded.png", encode(".png", gradient()));
+  fs::resize_file(p, std::uintmax_t{300} << 20);  // sparse: costs no disk
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { read_image_file(p, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("larger than any png of 37x23"), std::string::npos) << msg;
+}
+
+// Bytes this process has read(2) so far (/proc/self/io).
+std::uint64_t bytes_read() {
+  std::ifstream io("/proc/self/io");
+  std::string key;
+  std::uint64_t value = 0;
+  while (io >> key >> value) {
+    if (key == "rchar:") return value;
+  }
+  return 0;
+}
+
+TEST_F(ImageFile, HeaderOverTheLimitIsRefusedBeforeTheRestIsRead) {
+  Bytes b = huge_png_header();
+  b.resize(std::size_t{64} << 20, 0);  // 64 MB of "pixel data", never to be read
+  const fs::path p = write("huge.png", b);
+  std::string msg;
+  const std::uint64_t before = bytes_read();
+  EXPECT_EQ(test::thrown_kind([&] { read_image_file(p, limit); }, &msg), ErrorKind::bad_input);
+  EXPECT_LT(bytes_read() - before, std::uint64_t{1} << 20);
+  EXPECT_NE(msg.find("image too large: 10000x6000"), std::string::npos) << msg;
+}
+
 TEST_F(ImageFile, LoadMaskIsOneChannelBinary) {
   cv::Mat grey(H, W, CV_8UC1, cv::Scalar(0));
   grey(cv::Rect(0, 0, 10, H)).setTo(200);

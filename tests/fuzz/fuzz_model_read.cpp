@@ -1,0 +1,30 @@
+// The model readers `shadescan render` uses (io/model_files.hpp read_model, then
+// render::render_model as cli/render_command.cpp does, at a small size). Input: a format byte
+// (modulo 4: om, ply, obj, stl), then the model file's bytes, written to a scratch file of that
+// extension since read_model takes a path.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "base/error.hpp"
+#include "fuzz_support.hpp"
+#include "io/model_files.hpp"
+#include "render/render.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace shadescan;
+  static const char* const formats[4] = {"om", "ply", "obj", "stl"};
+  static constexpr render::View views[3] = {render::View::front, render::View::side,
+                                            render::View::iso};
+  fuzz::Reader in(data, size);
+  const std::uint8_t selector = in.u8();
+  const auto path =
+      fuzz::scratch_file(std::string("model.") + formats[selector % 4], in.rest());
+  try {
+    const Model model = read_model(path);
+    const cv::Mat view = render::render_model(model, views[(selector >> 2) % 3], {48, 36});
+    if (view.cols != 48 || view.rows != 36) fuzz::fail("render_model ignored the size");
+  } catch (const Error&) {
+  }
+  return 0;
+}
