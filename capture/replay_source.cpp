@@ -143,19 +143,16 @@ Clock::duration period_of(double fps) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
 }
 
-// A recorded frame decoded into what the daemon takes, on the thread that takes it.
-Frame decoded(RecordedFrame recorded, std::int64_t max_pixels) {
+// A recorded frame as the daemon takes it: decoded on the thread that takes it, or left encoded
+// for decode_frame when the source hands out encoded frames.
+Frame decoded(RecordedFrame recorded, std::int64_t max_pixels, bool encoded) {
   Frame frame;
   frame.origin = std::move(recorded.origin);
   frame.failure = std::move(recorded.failure);
   frame.bgr = recorded.decoded;
-  if (!frame.failure && frame.bgr.empty()) {
-    try {
-      frame.bgr = decode_image(recorded.bytes, max_pixels);
-    } catch (const Error& e) {
-      frame.failure = e;
-    }
-  }
+  frame.encoded = std::move(recorded.bytes);
+  frame.max_pixels = max_pixels;
+  if (!encoded) decode_frame(frame);
   return frame;
 }
 
@@ -179,7 +176,7 @@ class PacedReplay final : public Source {
       status_.state = SourceState::finished;
       return std::nullopt;
     }
-    Frame frame = decoded(std::move(*recorded), max_pixels_);
+    Frame frame = decoded(std::move(*recorded), max_pixels_, encoded_);
     if (frame.failure) status_.last_error = frame.failure->what();
     started_ = true;
     last_ = Clock::now();
@@ -191,9 +188,11 @@ class PacedReplay final : public Source {
 
   SourceStatus status() const override { return status_; }
   bool live() const override { return false; }
+  void hand_out_encoded() override { encoded_ = true; }
 
  private:
   Recording recording_;
+  bool encoded_ = false;
   std::int64_t max_pixels_;
   Clock::duration period_;
   Clock::time_point last_{};
@@ -232,7 +231,7 @@ class LiveReplay final : public Source {
       if (ended) set_state(SourceState::finished);
       return std::nullopt;
     }
-    Frame frame = decoded(std::move(*recorded), max_pixels_);
+    Frame frame = decoded(std::move(*recorded), max_pixels_, encoded_);
     std::lock_guard lock(mutex_);
     if (frame.failure) status_.last_error = frame.failure->what();
     frame.captured_at = std::chrono::system_clock::now();
@@ -244,6 +243,7 @@ class LiveReplay final : public Source {
     std::lock_guard lock(mutex_);
     return status_;
   }
+  void hand_out_encoded() override { encoded_ = true; }
 
  private:
   void set_state(SourceState state) {
@@ -274,7 +274,8 @@ class LiveReplay final : public Source {
     slot_.close();  // a waiting next() returns now; what is still in the slot is still taken
   }
 
-  Recording recording_;  // only the player thread touches it
+  Recording recording_;   // only the player thread touches it
+  bool encoded_ = false;  // read and written by the taking thread only
   std::int64_t max_pixels_;
   Clock::duration period_;
   LatestSlot<RecordedFrame> slot_;

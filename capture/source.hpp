@@ -67,6 +67,9 @@ class Source {
   // slot); a file-backed source is only read when the daemon wants a frame, so that every input
   // is processed.
   virtual bool live() const { return true; }
+  // From now on, frames of image files come undecoded (Frame::encoded) where the source can:
+  // the daemon decodes them on its pipeline workers, in parallel, instead of on its one thread.
+  virtual void hand_out_encoded() {}
   // Whether a frame that failed is an input to quarantine (failed/<name> with its record) rather
   // than a record in out/: true for inputs someone handed in, false for captures.
   virtual bool quarantines_failures() const { return false; }

@@ -146,6 +146,7 @@ class WatchSource final : public Source {
 
   bool live() const override { return false; }
   bool quarantines_failures() const override { return true; }
+  void hand_out_encoded() override { encoded_ = true; }
 
   void acknowledge(const Frame& frame, FrameOutcome outcome) override {
     const fs::path claimed = options_.processing / frame.origin;
@@ -320,21 +321,22 @@ class WatchSource final : public Source {
       // A full disk must not stop good inputs; only the crash-loop guard is off meanwhile.
       set_error(std::string(e.what()) + " (attempt not counted)");
     }
-    std::vector<unsigned char> bytes;
     try {
       // Symlinks are never followed and fifos or devices never opened: only a regular file.
-      bytes = read_image_file(path, options_.max_pixels, /*follow_symlinks=*/false);
-      frame.bgr = decode_image(bytes, options_.max_pixels);
+      frame.encoded = read_image_file(path, options_.max_pixels, /*follow_symlinks=*/false);
     } catch (const Error& e) {
       frame.failure = e;
     } catch (const std::exception& e) {
       frame.failure = Error(ErrorKind::bad_input, e.what());
     }
-    frame.content_key = content_key(name, bytes);
+    frame.content_key = content_key(name, frame.encoded);
+    frame.max_pixels = options_.max_pixels;
+    if (!encoded_) decode_frame(frame);
     return frame;
   }
 
   WatchOptions options_;
+  bool encoded_ = false;
   AttemptLog attempts_;
   OwnedFd inotify_;
   std::deque<std::string> resumed_;

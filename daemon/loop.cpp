@@ -49,6 +49,7 @@ class Loop {
  public:
   Loop(Daemon daemon, SignalFd& signals) : d_(std::move(daemon)), signals_(signals) {
     status_.source_kind = to_string(d_.config.source.kind);
+    d_.source->hand_out_encoded();
     make_pool();
   }
 
@@ -143,9 +144,15 @@ class Loop {
     job.order = order;
     job.id = frame_id(frame);
     job.params = d_.config.pipeline;
+    // Failures of a quarantining source go to failed/, on this thread; everything else is
+    // staged for out/ by the worker.
+    job.spool = d_.spool.get();
+    job.formats = d_.config.output.formats;
     InFlight& f = in_flight_[order];
-    f.frame = frame;
-    f.frame.bgr = cv::Mat();  // the worker's copy holds the pixels
+    f.frame.origin = frame.origin;  // what the source needs to retire it, not the pixels
+    f.frame.sequence = frame.sequence;
+    f.frame.content_key = frame.content_key;
+    f.frame.captured_at = frame.captured_at;
     f.started = Clock::now();
     job.frame = std::move(frame);
     pool_->submit(std::move(job));
@@ -264,7 +271,12 @@ class Loop {
     std::string quarantined_as;
     try {
       if (quarantine) {
+        f.staged.reset();
         quarantined_as = d_.spool->write_failure(f.frame.origin, r);
+      } else if (f.staged) {
+        StagedPublish staged = std::move(*f.staged);
+        f.staged.reset();  // a failed commit is retried by publishing again
+        d_.spool->commit(std::move(staged));
       } else {
         d_.spool->publish(r, d_.config.output.formats, f.frame.bgr);
       }

@@ -11,6 +11,7 @@
 
 #include "base/error.hpp"
 #include "base/files.hpp"
+#include "base/text.hpp"
 #include "daemon/record.hpp"
 #include "io/model_files.hpp"
 
@@ -52,7 +53,11 @@ Spool::Spool(fs::path root) : root_(std::move(root)) {
     records.emplace_back(ec ? fs::file_time_type{} : written, id_of(name));
   }
   std::sort(records.begin(), records.end());
-  for (const auto& [written, id] : records) remember(id);
+  std::map<std::string, std::vector<std::string>> files;
+  for (const std::string& name : names) {
+    if (name != id_of(name) + ".json") files[id_of(name)].push_back(name);
+  }
+  for (const auto& [written, id] : records) remember(id, std::move(files[id]));
   for (const std::string& name : names) {
     if (!ids_.contains(id_of(name))) {
       std::error_code ignored;
@@ -64,73 +69,119 @@ Spool::Spool(fs::path root) : root_(std::move(root)) {
   fs::remove(tmp() / ".writable", ec);
 }
 
-void Spool::remember(const std::string& id) {
-  forget(id);
-  ids_[id] = next_order_;
+void Spool::remember(const std::string& id, std::vector<std::string> files) {
+  if (const auto at = ids_.find(id); at != ids_.end()) {
+    by_order_.erase(at->second.order);
+    ids_.erase(at);
+  }
+  ids_[id] = Entry{next_order_, std::move(files)};
   by_order_[next_order_++] = id;
 }
 
-void Spool::forget(const std::string& id) {
+// The record first: a consumer that sees it may still rely on the files.
+void Spool::remove_id(const std::string& id) noexcept {
+  std::error_code ec;
+  fs::remove(out() / (id + ".json"), ec);
   const auto at = ids_.find(id);
   if (at == ids_.end()) return;
-  by_order_.erase(at->second);
+  for (const std::string& f : at->second.files) fs::remove(out() / f, ec);
+  by_order_.erase(at->second.order);
   ids_.erase(at);
 }
 
-void Spool::remove_id_files(const std::string& id, bool record_too) {
-  std::error_code ec;
-  std::vector<fs::path> files;
-  for (fs::directory_iterator it(out(), ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (id_of(name) == id && (record_too || name != id + ".json")) files.push_back(it->path());
-  }
-  for (const fs::path& f : files) fs::remove(f, ec);
+StagedPublish::StagedPublish(StagedPublish&& other) noexcept
+    : id_(std::move(other.id_)), dir_(std::move(other.dir_)), files_(std::move(other.files_)) {
+  other.dir_.clear();
 }
 
-void Spool::publish(const FrameResult& result, const std::vector<std::string>& formats,
-                    const cv::Mat& texture) {
-  const std::string& id = result.id;
-  const fs::path stage = tmp() / id;
+StagedPublish& StagedPublish::operator=(StagedPublish&& other) noexcept {
+  if (this != &other) {
+    discard();
+    id_ = std::move(other.id_);
+    dir_ = std::move(other.dir_);
+    files_ = std::move(other.files_);
+    other.dir_.clear();
+  }
+  return *this;
+}
+
+StagedPublish::~StagedPublish() { discard(); }
+
+void StagedPublish::discard() noexcept {
+  if (dir_.empty()) return;
   std::error_code ec;
-  fs::remove_all(stage, ec);
-  std::vector<fs::path> staged;
-  bool touched_out = false;
+  fs::remove_all(dir_, ec);
+  dir_.clear();
+}
+
+StagedPublish Spool::stage(const FrameResult& result, const std::vector<std::string>& formats,
+                           const cv::Mat& texture) const {
+  StagedPublish staged;
+  staged.id_ = result.id;
+  staged.dir_ = tmp() / (result.id + "." + std::to_string(next_stage_++));
+  std::error_code ec;
   try {
-    if (!fs::create_directory(stage, ec) && ec)
-      throw Error(ErrorKind::io, "cannot create " + stage.string() + ": " + ec.message());
+    if (!fs::create_directory(staged.dir_, ec))
+      throw Error(ErrorKind::io, "cannot create " + staged.dir_.string() + ": " +
+                                     (ec ? ec.message() : std::string("it exists")));
     if (result.model) {
       for (const std::string& format : formats) {
-        for (fs::path& f : write_model(*result.model, stage, id, format, texture))
-          staged.push_back(std::move(f));
+        for (fs::path& f : write_model(*result.model, staged.dir_, result.id, format, texture))
+          staged.files_.push_back(std::move(f));
       }
     }
     nlohmann::json record = record_json(result);
     nlohmann::json files = nlohmann::json::array();
-    for (const fs::path& f : staged) files.push_back(f.filename().string());
+    for (const fs::path& f : staged.files_) files.push_back(f.filename().string());
     record["files"] = files;
-    // write_model fsynced the model files; the record is staged the same way.
-    StagedFile staged_record(out() / (id + ".json"), json_text(record), stage);
-
-    // A record left from an earlier publish of this ID must not outlive the files it names.
-    if (ids_.contains(id)) {
-      fs::remove(out() / (id + ".json"), ec);
-      forget(id);
-    }
-    touched_out = true;
-    for (const fs::path& f : staged) commit_file(f, out() / f.filename());
-    // Last: the record's presence means the model is complete.
-    staged_record.commit();
+    // write_model fsynced the model files; the record is written and fsynced the same way.
+    const fs::path record_file = staged.dir_ / (result.id + ".json");
+    const std::string text = json_text(record);
+    write_file(record_file, std::string_view(text), /*durable=*/true);
+    staged.files_.push_back(record_file);
   } catch (const Error&) {
-    if (touched_out) remove_id_files(id, true);
-    fs::remove_all(stage, ec);
-    throw;
+    throw;  // staged's destructor removes the folder
   } catch (const std::exception& e) {
-    if (touched_out) remove_id_files(id, true);
-    fs::remove_all(stage, ec);
-    throw Error(ErrorKind::io, "publish " + id + ": " + e.what());
+    throw Error(ErrorKind::io, "publish " + result.id + ": " + e.what());
   }
-  fs::remove_all(stage, ec);
-  remember(id);
+  return staged;
+}
+
+void Spool::commit(StagedPublish staged) {
+  const std::string& id = staged.id_;
+  // A record left from an earlier publish of this ID must not outlive the files it names.
+  if (ids_.contains(id)) remove_id(id);
+  std::vector<std::string> names;
+  try {
+    const auto move_in = [&](const fs::path& from) {
+      const fs::path to = out() / from.filename();
+      if (::rename(from.c_str(), to.c_str()) != 0)
+        throw Error(ErrorKind::io, "cannot rename " + from.string() + " to " + to.string() + ": " +
+                                       errno_text(errno));
+    };
+    const auto sync_out = [&] {
+      if (const int err = fsync_directory(out()); err != 0)
+        throw Error(ErrorKind::io, "cannot fsync " + out().string() + ": " + errno_text(err));
+    };
+    for (std::size_t i = 0; i + 1 < staged.files_.size(); ++i) {
+      move_in(staged.files_[i]);
+      names.push_back(staged.files_[i].filename().string());
+    }
+    sync_out();  // the model files are in out/ for good before their record appears
+    move_in(staged.files_.back());
+    sync_out();
+  } catch (const Error&) {
+    ids_[id] = Entry{next_order_, names};  // so that remove_id finds what got in
+    by_order_[next_order_++] = id;
+    remove_id(id);
+    throw;
+  }
+  remember(id, std::move(names));
+}
+
+void Spool::publish(const FrameResult& result, const std::vector<std::string>& formats,
+                    const cv::Mat& texture) {
+  commit(stage(result, formats, texture));
 }
 
 std::string Spool::write_failure(const std::string& name, const FrameResult& result) {
@@ -144,14 +195,7 @@ std::string Spool::write_failure(const std::string& name, const FrameResult& res
 
 void Spool::retain(int keep) {
   if (keep <= 0) return;
-  while (ids_.size() > static_cast<std::size_t>(keep)) {
-    const std::string oldest = by_order_.begin()->second;
-    forget(oldest);
-    // The record goes first: a consumer that sees it may still rely on the files.
-    std::error_code ec;
-    fs::remove(out() / (oldest + ".json"), ec);
-    remove_id_files(oldest, false);
-  }
+  while (ids_.size() > static_cast<std::size_t>(keep)) remove_id(by_order_.begin()->second);
 }
 
 void Spool::write_status(const nlohmann::json& status) {

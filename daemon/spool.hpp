@@ -9,6 +9,7 @@
 //   tmp/               staging; nothing in it is ever read by consumers, emptied at start
 //   status.json        replaced atomically at least once a second
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -21,10 +22,30 @@
 
 namespace shadescan {
 
+// A result's files written and fsynced in a staging folder of tmp/, not yet in out/. Staging is
+// the expensive part of a publish (encoding, writing, fsync) and runs on the pipeline's workers;
+// committing is renames and two directory fsyncs, in capture order on the daemon's thread. A
+// staged publish never committed removes its folder.
+class StagedPublish {
+ public:
+  StagedPublish() = default;
+  StagedPublish(StagedPublish&& other) noexcept;
+  StagedPublish& operator=(StagedPublish&& other) noexcept;
+  ~StagedPublish();
+
+ private:
+  friend class Spool;
+  void discard() noexcept;
+  std::string id_;
+  std::filesystem::path dir_;
+  std::vector<std::filesystem::path> files_;  // model files, then the record last
+};
+
 class Spool {
  public:
   // Creates the folders that are missing and empties tmp/; removes model files in out/ that have
-  // no record (a publish cut short by a crash). Throws Error(io) naming the path that fails.
+  // no record (a publish cut short by a crash). Throws Error(io) naming the path that fails, also
+  // when the spool cannot be written (a read-only mount).
   explicit Spool(std::filesystem::path root);
 
   const std::filesystem::path& root() const { return root_; }
@@ -35,8 +56,14 @@ class Spool {
   std::filesystem::path done() const { return root_ / "done"; }
 
   // Writes one file per format of result.model (none for a failed frame: a failure record) and
-  // then the record, with "files" added, into out/<result.id>.*. Publishing an ID again replaces
-  // it. Throws Error(io) on any failure, leaving no file of this ID in out/ and nothing in tmp/.
+  // the record, with "files" added, into a folder of tmp/. Safe to call from several threads at
+  // once. Throws Error(io), leaving nothing behind.
+  StagedPublish stage(const FrameResult& result, const std::vector<std::string>& formats,
+                      const cv::Mat& texture) const;
+  // Moves a staged publish into out/<id>.*, the record last. Publishing an ID again replaces it.
+  // Throws Error(io) on any failure, leaving no file of this ID in out/.
+  void commit(StagedPublish staged);
+  // stage, then commit.
   void publish(const FrameResult& result, const std::vector<std::string>& formats,
                const cv::Mat& texture);
 
@@ -55,14 +82,18 @@ class Spool {
   std::size_t records() const { return ids_.size(); }
 
  private:
-  void remove_id_files(const std::string& id, bool record_too);
-  void forget(const std::string& id);
-  void remember(const std::string& id);
+  struct Entry {
+    std::uint64_t order = 0;         // when published
+    std::vector<std::string> files;  // its model files in out/, the record not included
+  };
+  void remove_id(const std::string& id) noexcept;
+  void remember(const std::string& id, std::vector<std::string> files);
 
   std::filesystem::path root_;
-  std::map<std::string, std::uint64_t> ids_;       // records in out/ -> when published
+  std::map<std::string, Entry> ids_;               // records in out/
   std::map<std::uint64_t, std::string> by_order_;  // the same, oldest publish first
   std::uint64_t next_order_ = 0;
+  mutable std::atomic<std::uint64_t> next_stage_{0};  // names staging folders apart
 };
 
 }  // namespace shadescan

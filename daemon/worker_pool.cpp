@@ -29,7 +29,15 @@ void WorkerPool::work(const std::shared_ptr<Shared>& shared) {
     }
     Finished finished;
     finished.order = job.order;
+    decode_frame(job.frame);
     finished.result = process_frame(job.frame, job.params, job.id);
+    if (job.spool) {
+      try {
+        finished.staged = job.spool->stage(finished.result, job.formats, job.frame.bgr);
+      } catch (const std::exception&) {
+        // A full disk, say: the daemon's thread publishes it again, and reports the error then.
+      }
+    }
     finished.frame = std::move(job.frame);
     {
       const std::lock_guard lock(shared->mutex);

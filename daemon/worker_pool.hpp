@@ -17,21 +17,27 @@
 
 #include "capture/frame.hpp"
 #include "daemon/frame_result.hpp"
+#include "daemon/spool.hpp"
 #include "pipeline/params.hpp"
 
 namespace shadescan {
 
 struct Job {
   std::uint64_t order = 0;  // capture order, which is publish order
-  Frame frame;
+  Frame frame;              // decoded by the worker when it comes encoded
   Params params;  // as configured when the frame was taken: a reload applies to later frames
   std::string id;
+  // When set, the worker also stages the result's files for publishing in out/ (the spool
+  // outlives every job: a reload that replaces it waits until none is in flight).
+  const Spool* spool = nullptr;
+  std::vector<std::string> formats;
 };
 
 struct Finished {
   std::uint64_t order = 0;
   Frame frame;
   FrameResult result;
+  std::optional<StagedPublish> staged;  // empty: not staged, or staging failed (retried later)
 };
 
 class WorkerPool {

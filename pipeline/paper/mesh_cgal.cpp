@@ -77,22 +77,36 @@ struct EdgeCount {
   int faces;
 };
 
+// Bucketed by the lower vertex, then each bucket (a vertex's few neighbours) sorted on its own:
+// the same sorted list as sorting all 3 F edges at once, in linear time (that sort was 40 % of
+// the mesh stage at 1080p).
 std::vector<EdgeCount> count_edges(const PlanarMesh& m) {
-  std::vector<std::pair<int, int>> all;
-  all.reserve(m.faces.size() * 3);
+  const std::size_t n = m.points.size();
+  std::vector<int> start(n + 1, 0);
+  for (const auto& f : m.faces) {
+    for (int i = 0; i < 3; ++i) ++start[std::min(f[i], f[(i + 1) % 3]) + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<int> upper(static_cast<std::size_t>(start[n]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (const auto& f : m.faces) {
     for (int i = 0; i < 3; ++i) {
-      all.emplace_back(std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3]));
+      const int a = f[i], b = f[(i + 1) % 3];
+      upper[static_cast<std::size_t>(fill[std::min(a, b)]++)] = std::max(a, b);
     }
   }
-  std::sort(all.begin(), all.end());
   std::vector<EdgeCount> out;
-  out.reserve(all.size() / 2 + 8);
-  for (const auto& e : all) {
-    if (!out.empty() && out.back().edge == e) {
-      ++out.back().faces;
-    } else {
-      out.push_back({e, 1});
+  out.reserve(upper.size() / 2 + 8);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto first = upper.begin() + start[v], last = upper.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      const std::pair<int, int> e(static_cast<int>(v), *it);
+      if (it != first && *(it - 1) == *it) {
+        ++out.back().faces;
+      } else {
+        out.push_back({e, 1});
+      }
     }
   }
   return out;

@@ -93,6 +93,9 @@ std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
   // over the object (S, unlike V, is continuous across paint borders once x is right): on raw
   // pixels noise lifts a high percentile, which would tilt every face that truly faces the light
   // (noise of 2 levels on a plate at 204 reads as S = 0.98, a slope of 0.2).
+  // exp once per material, not once per pixel (it was a third of this stage's time).
+  std::vector<double> relative(static_cast<std::size_t>(k));
+  for (int c = 0; c < k; ++c) relative[static_cast<std::size_t>(c)] = std::exp(x.at<double>(c));
   cv::Mat raw(value.size(), CV_32F, cv::Scalar(0)), inside;
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
@@ -100,7 +103,7 @@ std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
     const auto* l = materials.label.ptr<unsigned char>(y);
     auto* out = raw.ptr<float>(y);
     for (int x0 = 0; x0 < mask.cols; ++x0) {
-      if (m[x0] != 0) out[x0] = static_cast<float>(v[x0] / std::exp(x.at<double>(l[x0])));
+      if (m[x0] != 0) out[x0] = static_cast<float>(v[x0] / relative[l[x0]]);
     }
   }
   mask.convertTo(inside, CV_32F, 1.0 / 255);
@@ -120,7 +123,8 @@ std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
   std::vector<double> albedo(static_cast<std::size_t>(k));
   for (int c = 0; c < k; ++c) {
     const double top = percentile_of(shading[static_cast<std::size_t>(find(c))], percentile);
-    albedo[static_cast<std::size_t>(c)] = std::max(kFloor, std::exp(x.at<double>(c)) * top);
+    albedo[static_cast<std::size_t>(c)] =
+        std::max(kFloor, relative[static_cast<std::size_t>(c)] * top);
   }
   return albedo;
 }

@@ -10,6 +10,12 @@
 
 namespace shadescan {
 
+cv::Mat distance_inside(const cv::Mat& mask) {
+  cv::Mat out;
+  cv::distanceTransform(mask, out, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  return out;
+}
+
 cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials& materials,
                       const std::vector<double>& albedo, double min_shading) {
   cv::Mat s(value.size(), CV_32F, cv::Scalar(1));
@@ -26,7 +32,8 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
   return s;
 }
 
-cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading) {
+cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
+                  const cv::Mat& distance) {
   cv::Mat parts;
   const int count = cv::connectedComponents(mask, parts, 4, CV_32S);
   const int w = mask.cols, h = mask.rows;
@@ -34,8 +41,7 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   cv::Mat inner;
   cv::erode(mask, inner, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   const cv::Mat border = mask & ~inner;
-  cv::Mat inside_by;  // distance to the backdrop, px
-  cv::distanceTransform(mask, inside_by, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const cv::Mat inside_by = distance.empty() ? distance_inside(mask) : distance;
 
   cv::Mat seeds = cv::Mat::zeros(mask.size(), CV_8U);
   std::vector<char> has_rim(static_cast<std::size_t>(count), 0);
@@ -100,9 +106,8 @@ constexpr float kRimWidth = 3.0f;  // px of the grid
 // values): a black label on a vase follows the vase; an object that is black all over comes out
 // flat, having shown no shape.
 void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask,
-                     const Materials& materials, const std::vector<double>& albedo) {
-  cv::Mat inside_by;
-  cv::distanceTransform(mask, inside_by, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+                     const cv::Mat& inside_by, const Materials& materials,
+                     const std::vector<double>& albedo) {
   cv::Mat unreadable = cv::Mat::zeros(mask.size(), CV_8U);
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
@@ -168,8 +173,11 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   const cv::Mat value = value_image(bgr);
   out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
-  fill_unreadable(out.shading, value, mask, out.materials, out.albedo);
-  const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading);
+  // One distance transform serves the fill's and the rims' "how far inside" (it was computed
+  // twice, the costliest part of both).
+  const cv::Mat inside_by = distance_inside(mask);
+  fill_unreadable(out.shading, value, mask, inside_by, out.materials, out.albedo);
+  const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading, inside_by);
   if (params.sfs_smooth > 0) {
     // Near S = 1 the slope sqrt(1/S^2 - 1) is infinitely sensitive to S: noise of 1 % on a flat
     // face reads as slopes of 0.14. S, unlike V, is continuous across paint borders, so it is

@@ -30,7 +30,12 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 // Elsewhere the object ends in a cliff of unknown height (a plate's edge, a vase cut off at its
 // mouth): no seed, so that no false z = 0 is propagated inwards. A connected part of the mask
 // with no rim at all (a plate) is seeded all round, fixing its free offset.
-cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading);
+// distance: distance_inside(mask) if the caller has it already, else computed here.
+cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
+                  const cv::Mat& distance = {});
+
+// CV_32F: each object pixel's Euclidean distance to the nearest backdrop pixel, px.
+cv::Mat distance_inside(const cv::Mat& mask);
 
 // A paint too dark for 8-bit shading (albedo < 0.08), and any pixel below 20 of 255 more than
 // 3 px inside the silhouette, takes the shading of its surroundings.

@@ -97,6 +97,9 @@ TEST(RimSeeds, SeedOnlyWhereTheSilhouetteIsARim) {
   EXPECT_EQ(seeds.at<unsigned char>(9, 55), 0);     // above the dark flat half
   EXPECT_EQ(seeds.at<unsigned char>(20, 70), 0);    // at its end
   EXPECT_EQ(cv::countNonZero(seeds & mask), 0);
+  // color_sfs hands in the distance it computed for the fill: the seeds must not change.
+  const cv::Mat given = rim_seeds(shading, mask, 0.5, distance_inside(mask));
+  EXPECT_EQ(cv::countNonZero(given != seeds), 0);
 }
 
 TEST(ColorSfs, SampleDepthReadsTheGridAtFullResolutionPixels) {

@@ -59,6 +59,20 @@ TEST(FastMarching, WallsDoNotSeedAndSeedsNeedNotSurround) {
   EXPECT_NEAR(z.at<float>(10, 109), 50.0, 1e-3);
 }
 
+TEST(FastMarching, EqualValuesSettleInOneOrderWhateverTheFront) {
+  // A square seeded all round at one speed: every ring of the front is a tie of equal values, and
+  // the answer must still be the same on every run and symmetric under a transpose, as the tie
+  // breaking (by index) does not favour an axis once the solution is settled.
+  cv::Mat mask = cv::Mat::zeros(41, 41, CV_8U);
+  mask(cv::Rect(1, 1, 39, 39)).setTo(255);
+  const cv::Mat speed(mask.size(), CV_32F, cv::Scalar(1));
+  const cv::Mat z = fast_marching(speed, mask, outside_of(mask));
+  const cv::Mat again = fast_marching(speed, mask, outside_of(mask));
+  EXPECT_EQ(cv::countNonZero(z != again), 0);
+  EXPECT_EQ(cv::countNonZero(z != z.t()), 0);
+  EXPECT_NEAR(z.at<float>(20, 20), 20.0, 20.0 * 0.1);
+}
+
 TEST(FastMarching, UnreachedPixelsAreZeroNotInfinite) {
   cv::Mat mask = cv::Mat::zeros(30, 30, CV_8U);
   mask(cv::Rect(5, 5, 20, 20)).setTo(255);
