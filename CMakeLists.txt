@@ -86,3 +86,8 @@ enable_testing()
 foreach(dir base pipeline io capture config daemon synth eval render cli tests bench)
   add_subdirectory(${dir})
 endforeach()
+# libFuzzer targets (tests/fuzz, scripts/fuzz): clang only, with -DSHADESCAN_SANITIZE.
+option(SHADESCAN_FUZZ "build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(SHADESCAN_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

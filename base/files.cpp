@@ -121,13 +121,14 @@ void write_file(const fs::path& path, std::span<const char> data, bool durable) 
   if (::close(fd.release()) != 0) fail("cannot close");
 }
 
-void commit_file(const fs::path& staged, const fs::path& target) {
+void commit_file(const fs::path& staged, const fs::path& target, bool durable) {
   if (::rename(staged.c_str(), target.c_str()) != 0) {
     const int err = errno;
     ::unlink(staged.c_str());
     throw Error(ErrorKind::io, "cannot rename " + staged.string() + " to " + target.string() +
                                    ": " + errno_text(err));
   }
+  if (!durable) return;
   const fs::path dir = directory_of(target);
   if (const int err = fsync_directory(dir); err != 0) io_failure(dir, "cannot fsync", err);
 }

@@ -71,9 +71,10 @@ class StagedFile {
 void write_file_atomic(const std::filesystem::path& target, std::string_view data,
                        const std::filesystem::path& staging = {});
 
-// Renames `staged` (already written and fsynced) over `target`, then fsyncs target's directory.
-// Throws Error(io) naming both paths; a failed rename removes `staged`.
-void commit_file(const std::filesystem::path& staged, const std::filesystem::path& target);
+// Renames `staged` (already written and fsynced) over `target`, then fsyncs target's directory
+// when `durable`. Throws Error(io) naming both paths; a failed rename removes `staged`.
+void commit_file(const std::filesystem::path& staged, const std::filesystem::path& target,
+                 bool durable = true);
 
 // The first of NAME, NAME~1, NAME~2, ... for which no DIR/<it><suffix> exists, for every suffix
 // given ("" for the name itself): where a quarantine or archive puts an entry without replacing

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <system_error>
 
 #include "base/error.hpp"
@@ -62,12 +63,15 @@ void publish(const Model& model, const fs::path& out, const cv::Mat& texture,
   // Written beside OUT in a staging directory and renamed into place, so that a failure (or a
   // reader looking at OUT meanwhile) never sees a partial model.
   const TempDirectory staging(parent);
-  const auto written = write_model(model, staging.path(), out.stem().string(), format, texture);
+  // Atomic (a reader never sees half a model) but not fsynced: a command-line run promises what
+  // cp does. The daemon's spool is the durable path.
+  const auto written =
+      write_model(model, staging.path(), out.stem().string(), format, texture, /*durable=*/false);
   std::vector<fs::path> targets;
   for (const fs::path& f : written) targets.push_back(parent / f.filename());
   prepare(targets);
   // The model file goes last, so that its appearance means the .mtl and texture are there.
-  for (std::size_t i = written.size(); i-- > 0;) commit_file(written[i], targets[i]);
+  for (std::size_t i = written.size(); i-- > 0;) commit_file(written[i], targets[i], false);
 }
 
 nlohmann::json summary(const Reconstruction& r, const Params& params,
@@ -96,6 +100,8 @@ nlohmann::json summary(const Reconstruction& r, const Params& params,
 }
 
 void run(const ReconstructArgs& args) {
+  // One frame's stages take milliseconds: OpenCV's thread pool costs more to wake than it saves.
+  cv::setNumThreads(1);
   const Params params = params_from(args);
   format_of(args.output);  // refuse an unknown extension before the work
   const cv::Mat image = load_image(args.image, params.max_pixels);

@@ -175,8 +175,9 @@ void read_pipeline(const Reader& r, const toml::table& t, Params& params, int& w
       workers = r.integer(t, "pipeline.", "workers", workers, 0, 64);
       continue;
     }
+    // A copy of the key, not the binding: clang 14 cannot capture structured bindings.
     if (std::none_of(keys.begin(), keys.end(),
-                     [&](const ParamInfo& info) { return info.key == key.str(); }))
+                     [k = key.str()](const ParamInfo& info) { return info.key == k; }))
       r.fail(&node, name, "unknown key");
     std::string value;
     if (const auto* s = node.as_string()) {

@@ -72,9 +72,13 @@ class Loop {
         release_ready();  // a full spool must not hold a reload back
         apply_deferred();
       }
-      if (d_.source->status().state == SourceState::finished && idle()) {
-        finished = true;
-        break;
+      if (d_.source->status().state == SourceState::finished) {
+        if (idle()) {
+          finished = true;
+          break;
+        }
+        collect(tick);  // the last frames are still in the pipeline
+        continue;
       }
       if (!can_take()) {
         // Full pool, a blocked spool or a reload waiting for the frames in flight.

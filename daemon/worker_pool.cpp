@@ -3,6 +3,7 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <opencv2/core/utility.hpp>
 
 namespace shadescan {
 
@@ -18,6 +19,8 @@ struct WorkerPool::Shared {
 };
 
 void WorkerPool::work(const std::shared_ptr<Shared>& shared) {
+  // The workers are the parallelism: OpenCV's own threads on top would only contend with them.
+  cv::setNumThreads(1);
   for (;;) {
     Job job;
     {

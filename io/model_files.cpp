@@ -4,10 +4,19 @@
 
 #include "io/model_files.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/System/omstream.hh>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <initializer_list>
 #include <mutex>
 #include <sstream>
@@ -15,6 +24,7 @@
 
 #include "base/error.hpp"
 #include "base/files.hpp"
+#include "base/owned_fd.hpp"
 #include "base/text.hpp"
 #include "io/png_file.hpp"
 
@@ -59,9 +69,10 @@ struct WrittenFiles {
   }
 };
 
-void write_owned(WrittenFiles& written, const fs::path& path, std::string_view bytes) {
+void write_owned(WrittenFiles& written, const fs::path& path, std::string_view bytes,
+                 bool durable) {
   // Durable before the caller renames it into place, so that a model that appeared is whole.
-  shadescan::write_file(path, bytes, true);
+  shadescan::write_file(path, bytes, durable);
   written.paths.push_back(path);  // only now is the file ours to remove
 }
 
@@ -186,7 +197,7 @@ std::string format_of(const fs::path& path) {
 }
 
 std::vector<fs::path> write_model(const Model& model, const fs::path& dir, const std::string& stem,
-                                  std::string_view format, const cv::Mat& texture) {
+                                  std::string_view format, const cv::Mat& texture, bool durable) {
   if (!is_model_format(format))
     throw Error(ErrorKind::usage, "unknown model format \"" + std::string(format) + "\"");
   if (stem.empty() || stem.find('/') != std::string::npos)
@@ -196,22 +207,85 @@ std::vector<fs::path> write_model(const Model& model, const fs::path& dir, const
   const fs::path model_path = dir / (stem + "." + fmt);
   WrittenFiles written;
   if (fmt == "om") {
-    write_owned(written, model_path, serialise(model, fmt, om_options(model)));
+    write_owned(written, model_path, serialise(model, fmt, om_options(model)), durable);
   } else if (fmt == "ply") {
-    write_owned(written, model_path, serialise(model, fmt, ply_options(model)));
+    write_owned(written, model_path, serialise(model, fmt, ply_options(model)), durable);
   } else if (fmt == "stl") {
     // Facet normals come from the geometry: STL has no use for our vertex attributes.
-    write_owned(written, model_path, serialise(model, fmt, Options::Binary));
+    write_owned(written, model_path, serialise(model, fmt, Options::Binary), durable);
   } else {
     const std::string png = png_bytes(texture);  // before any file exists: nothing to undo
-    write_owned(written, model_path, obj_text(model, stem));
-    write_owned(written, dir / (stem + ".mtl"), mtl_text(stem));
-    write_owned(written, dir / (stem + ".png"), png);
+    write_owned(written, model_path, obj_text(model, stem), durable);
+    write_owned(written, dir / (stem + ".mtl"), mtl_text(stem), durable);
+    write_owned(written, dir / (stem + ".png"), png, durable);
   }
   written.complete = true;
   return written.paths;
 }
 
+namespace {
+
+// What a model file held, beside its mesh: OpenMesh's read options as three bits.
+constexpr unsigned char held_colors = 1, held_texcoords = 2, held_normals = 4;
+
+Options read_options() {
+  Options opt = Options::VertexColor;
+  opt += Options::VertexTexCoord;
+  opt += Options::VertexNormal;
+  return opt;
+}
+
+Model requested_model() {
+  Model m;
+  m.request_vertex_colors();
+  m.request_vertex_texcoords2D();
+  m.request_vertex_normals();
+  m.request_face_normals();
+  return m;
+}
+
+// In the child: OpenMesh reads the untrusted file and writes the mesh to `out` as .om, after one
+// byte of what the file held. Never returns.
+[[noreturn]] void read_in_child(const fs::path& path, int out) {
+  try {
+    Model m = requested_model();
+    Options opt = read_options();
+    bool ok = false;
+    {
+      const QuietOpenMesh quiet;
+      ok = OpenMesh::IO::read_mesh(m, path.string(), opt);
+    }
+    if (!ok) std::_Exit(3);
+    const unsigned char held = (opt.check(Options::VertexColor) ? held_colors : 0) |
+                               (opt.check(Options::VertexTexCoord) ? held_texcoords : 0) |
+                               (opt.check(Options::VertexNormal) ? held_normals : 0);
+    std::string bytes(1, static_cast<char>(held));
+    bytes += serialise(m, "om", om_options(m));
+    for (std::size_t done = 0; done < bytes.size();) {
+      const ssize_t n = ::write(out, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) std::_Exit(4);
+      done += static_cast<std::size_t>(n);
+    }
+    std::_Exit(0);
+  } catch (...) {
+    std::_Exit(5);
+  }
+}
+
+// A reader that does not finish in this time is taken for one of OpenMesh's hangs: 2 s, and a
+// second more for every 10 MB (a million-face .om reads in well under that).
+std::chrono::milliseconds read_timeout(std::uintmax_t file_bytes) {
+  return std::chrono::milliseconds(2000 + static_cast<std::int64_t>(file_bytes / 10'000));
+}
+
+}  // namespace
+
+// OpenMesh's readers trust their input: fuzzing found a heap write out of bounds and an assert in
+// the .om reader, and a .ply header reader that never returns. A model file may come from
+// anywhere, so OpenMesh reads it in a child process: a crash, abort or hang there costs a clear
+// error here, not the program. The child hands the mesh back as .om written by OpenMesh itself
+// from a mesh in memory, which is what the parent then reads.
 Model read_model(const fs::path& path) {
   const std::string ext = lowercase_extension(path);
   if (!is_model_format(ext))
@@ -220,27 +294,65 @@ Model read_model(const fs::path& path) {
   if (!fs::is_regular_file(path, ec))
     throw Error(ErrorKind::bad_input,
                 "cannot read " + path.string() + ": " + (ec ? ec.message() : "not a regular file"));
+  const auto refuse = [&](const std::string& why) {
+    throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": " + why);
+  };
 
-  Model m;
-  m.request_vertex_colors();
-  m.request_vertex_texcoords2D();
-  m.request_vertex_normals();
-  m.request_face_normals();
-  Options opt = Options::VertexColor;
-  opt += Options::VertexTexCoord;
-  opt += Options::VertexNormal;
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(ErrorKind::io, "pipe: " + errno_text(errno));
+  OwnedFd from_child(fds[0]);
+  OwnedFd to_parent(fds[1]);
+  const pid_t child = ::fork();
+  if (child < 0) throw Error(ErrorKind::io, "fork: " + errno_text(errno));
+  if (child == 0) {
+    from_child = OwnedFd();
+    read_in_child(path, to_parent.get());
+  }
+  to_parent = OwnedFd();  // the child's end only: EOF when the child is done
+  std::string bytes;
+  const auto deadline = std::chrono::steady_clock::now() + read_timeout(fs::file_size(path, ec));
+  bool timed_out = false;
+  for (char buffer[65536];;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd pfd{from_child.get(), POLLIN, 0};
+    if (::poll(&pfd, 1, static_cast<int>(left.count())) < 0 && errno != EINTR) break;
+    if (pfd.revents == 0) continue;
+    const ssize_t n = ::read(from_child.get(), buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  if (timed_out) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) refuse("the reader did not finish (a damaged header?)");
+  if (WIFSIGNALED(status) ||
+      (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3))
+    refuse("damaged ." + ext + " file (its reader failed)");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) == 3 || bytes.empty())
+    refuse("not a valid ." + ext);
+
+  const auto held = static_cast<unsigned char>(bytes[0]);
+  Model m = requested_model();
+  Options opt = read_options();
   bool ok = false;
   {
     const QuietOpenMesh quiet;
-    ok = OpenMesh::IO::read_mesh(m, path.string(), opt);
+    std::istringstream in(bytes.substr(1), std::ios::in | std::ios::binary);
+    ok = OpenMesh::IO::read_mesh(m, in, ".om", opt);
   }
-  if (!ok)
-    throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": not a valid ." + ext);
+  if (!ok) refuse("not a valid ." + ext);
 
   // Keep only what the file held, so has_vertex_colors() and friends tell the truth.
-  if (!opt.check(Options::VertexColor)) m.release_vertex_colors();
-  if (!opt.check(Options::VertexTexCoord)) m.release_vertex_texcoords2D();
-  if (opt.check(Options::VertexNormal)) {
+  if (!(held & held_colors)) m.release_vertex_colors();
+  if (!(held & held_texcoords)) m.release_vertex_texcoords2D();
+  if (held & held_normals) {
     m.update_face_normals();
   } else {
     m.update_normals();

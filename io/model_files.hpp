@@ -19,12 +19,13 @@ std::string format_of(const std::filesystem::path& path);
 // Writes `dir/stem.format`: .om binary with vertex colours, texcoords and normals; .ply binary
 // with colours; .obj with `stem.mtl` and the texture `stem.png` (from `texture`, BGR); .stl binary.
 // Returns every file written, the model file first. Nothing is printed on stderr. Files are
-// written in place and fsynced: callers that publish atomically pass a staging directory and
-// rename (commit_file). Throws
-// Error(io) when a file cannot be written (nothing is left behind then).
+// written in place, fsynced when `durable` (the daemon's spool promises that a published model
+// survives a power loss; a command-line run, like cp, does not): callers that publish
+// atomically pass a staging directory and rename (commit_file). Throws Error(io) when a file
+// cannot be written (nothing is left behind then).
 std::vector<std::filesystem::path> write_model(const Model& model, const std::filesystem::path& dir,
                                                const std::string& stem, std::string_view format,
-                                               const cv::Mat& texture);
+                                               const cv::Mat& texture, bool durable = true);
 
 // Reads a model written by write_model (.om, .ply with what they hold; .obj and .stl positions).
 // Throws Error(bad_input) when the file cannot be read.

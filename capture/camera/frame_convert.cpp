@@ -3,9 +3,11 @@
 #include <linux/videodev2.h>
 
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 
 #include "base/error.hpp"
+#include "capture/camera/frame_check.hpp"
 #include "capture/camera/jpeg_huffman.hpp"
 #include "io/jpeg_decode.hpp"
 
@@ -34,46 +36,44 @@ cv::Mat decode_mjpeg(const RawFrame& frame) {
 }  // namespace
 
 cv::Mat to_bgr(const RawFrame& frame) {
+  if (const std::optional<std::string> defect =
+          frame_defect(frame.fourcc, frame.width, frame.height, frame.bytes_per_line, frame.bytes))
+    throw Error(ErrorKind::bad_input, *defect);
   // The Mat headers below only view the bytes; cvtColor writes a fresh image.
   auto* data = const_cast<unsigned char*>(frame.bytes.data());
+  const std::size_t stride = frame_stride(frame.fourcc, frame.width, frame.bytes_per_line);
   cv::Mat bgr;
-  switch (frame.fourcc) {
-    case V4L2_PIX_FMT_YUYV: {
-      const auto stride = static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line
-                                                                            : frame.width * 2);
-      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC2, data, stride), bgr,
-                   cv::COLOR_YUV2BGR_YUYV);
-      return bgr;
+  try {
+    switch (frame.fourcc) {
+      case V4L2_PIX_FMT_YUYV:
+        cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC2, data, stride), bgr,
+                     cv::COLOR_YUV2BGR_YUYV);
+        return bgr;
+      case V4L2_PIX_FMT_GREY:
+        cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC1, data, stride), bgr,
+                     cv::COLOR_GRAY2BGR);
+        return bgr;
+      case V4L2_PIX_FMT_NV12:
+        // Y rows then interleaved UV rows at the same stride, as copied out of libcamera's planes.
+        cv::cvtColor(cv::Mat(frame.height * 3 / 2, frame.width, CV_8UC1, data, stride), bgr,
+                     cv::COLOR_YUV2BGR_NV12);
+        return bgr;
+      case V4L2_PIX_FMT_BGR24:  // B,G,R in memory: libcamera's RGB888
+      case V4L2_PIX_FMT_RGB24: {
+        cv::Mat view(frame.height, frame.width, CV_8UC3, data, stride);
+        if (frame.fourcc == V4L2_PIX_FMT_BGR24) return view.clone();
+        cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+        return bgr;
+      }
+      case V4L2_PIX_FMT_MJPEG:
+      case V4L2_PIX_FMT_JPEG:
+        return decode_mjpeg(frame);
+      default:
+        throw Error(ErrorKind::bad_input, "unsupported pixel format " + fourcc_name(frame.fourcc));
     }
-    case V4L2_PIX_FMT_GREY: {
-      const auto stride =
-          static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line : frame.width);
-      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC1, data, stride), bgr,
-                   cv::COLOR_GRAY2BGR);
-      return bgr;
-    }
-    case V4L2_PIX_FMT_NV12: {
-      // Y rows then interleaved UV rows at the same stride, as copied out of libcamera's planes.
-      const auto stride =
-          static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line : frame.width);
-      cv::Mat nv12(frame.height * 3 / 2, frame.width, CV_8UC1, data, stride);
-      cv::cvtColor(nv12, bgr, cv::COLOR_YUV2BGR_NV12);
-      return bgr;
-    }
-    case V4L2_PIX_FMT_BGR24:  // B,G,R in memory: libcamera's RGB888
-    case V4L2_PIX_FMT_RGB24: {
-      const auto stride = static_cast<std::size_t>(frame.bytes_per_line > 0 ? frame.bytes_per_line
-                                                                            : frame.width * 3);
-      cv::Mat view(frame.height, frame.width, CV_8UC3, data, stride);
-      if (frame.fourcc == V4L2_PIX_FMT_BGR24) return view.clone();
-      cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
-      return bgr;
-    }
-    case V4L2_PIX_FMT_MJPEG:
-    case V4L2_PIX_FMT_JPEG:
-      return decode_mjpeg(frame);
-    default:
-      throw Error(ErrorKind::bad_input, "unsupported pixel format " + fourcc_name(frame.fourcc));
+  } catch (const cv::Exception& e) {
+    // frame_defect should have refused whatever OpenCV refuses; a frame is never a crash.
+    throw Error(ErrorKind::bad_input, std::string("frame not convertible: ") + e.what());
   }
 }
 

@@ -122,5 +122,35 @@ TEST(FrameConvert, MjpegCutShortIsRefusedEvenWithAnEndMarker) {
   EXPECT_THROW(to_bgr(frame), Error);
 }
 
+// Found by fuzzing (tests/fuzz/crashes/frame_raw): steps below a row, negative steps (which
+// wrapped the size check) and NV12 of odd size passed frame_defect, and OpenCV then threw,
+// asserted or read past the buffer.
+TEST(FrameCheck, StepsBelowARowAndOddNv12AreDefects) {
+  const std::vector<unsigned char> bytes(64 * 64 * 3, 9);
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_GREY, 64, 64, -1, std::span(bytes).first(1)));
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_GREY, 64, 64, -1, bytes));
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_YUYV, 32, 2, 16, bytes));
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_GREY, 32, 2, 8, bytes));
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_NV12, 32, 11, 0, bytes));
+  EXPECT_TRUE(frame_defect(V4L2_PIX_FMT_NV12, 31, 12, 0, bytes));
+  EXPECT_FALSE(frame_defect(V4L2_PIX_FMT_NV12, 32, 12, 0, bytes));
+  EXPECT_FALSE(frame_defect(V4L2_PIX_FMT_GREY, 32, 2, 40, bytes));  // padded rows are fine
+}
+
+TEST(FrameConvert, FramesOpenCvWouldRefuseAreBadInput) {
+  RawFrame frame;
+  frame.fourcc = V4L2_PIX_FMT_NV12;
+  frame.width = 31;
+  frame.height = 12;
+  frame.bytes.assign(31 * 18, 7);
+  EXPECT_THROW(to_bgr(frame), Error);
+  frame.fourcc = V4L2_PIX_FMT_GREY;
+  frame.width = 64;
+  frame.height = 64;
+  frame.bytes_per_line = -1;
+  frame.bytes.assign(1, 0);
+  EXPECT_THROW(to_bgr(frame), Error);
+}
+
 }  // namespace
 }  // namespace shadescan

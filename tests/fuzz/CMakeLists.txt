@@ -12,7 +12,6 @@ foreach(lib shadescan_base shadescan_images shadescan_models shadescan_pipeline 
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
-# CMAKE_CURRENT_LIST_DIR, not CMAKE_CURRENT_SOURCE_DIR: standalone.cmake includes this file.
 set(SHADESCAN_FUZZ_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(SHADESCAN_FUZZ_TARGETS "")
 function(shadescan_fuzz_target name)
@@ -30,9 +29,12 @@ function(shadescan_fuzz_target name)
            COMMAND ${target} -runs=0 -timeout=10 -rss_limit_mb=2048 ${SHADESCAN_FUZZ_DIR}/corpus/${name})
   file(GLOB crashes CONFIGURE_DEPENDS ${SHADESCAN_FUZZ_DIR}/crashes/${name}/*)
   list(FILTER crashes EXCLUDE REGEX "[.](md|txt)$")
-  if(crashes)
-    add_test(NAME fuzz_${name}_crashes COMMAND ${target} -timeout=10 -rss_limit_mb=2048 ${crashes})
-  endif()
+  # One test a reproducer: libFuzzer stops at the first input that fails.
+  foreach(crash ${crashes})
+    get_filename_component(crash_name ${crash} NAME)
+    add_test(NAME fuzz_${name}_crash_${crash_name}
+             COMMAND ${target} -timeout=10 -rss_limit_mb=2048 ${crash})
+  endforeach()
 endfunction()
 
 shadescan_fuzz_target(image_decode shadescan_images shadescan_base)
@@ -49,6 +51,5 @@ add_custom_target(fuzz DEPENDS ${SHADESCAN_FUZZ_TARGETS})
 # The generator of the seed corpora (make_seeds.cpp); not part of `fuzz`, run by hand.
 add_executable(make_fuzz_seeds EXCLUDE_FROM_ALL ${SHADESCAN_FUZZ_DIR}/make_seeds.cpp)
 set_target_properties(make_fuzz_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/fuzz)
-target_compile_definitions(make_fuzz_seeds PRIVATE SHADESCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(make_fuzz_seeds PRIVATE shadescan_models shadescan_pipeline opencv_imgcodecs
                       opencv_imgproc)

@@ -3,6 +3,7 @@
 // parses answers inbox_path and same_source.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "base/error.hpp"
@@ -16,7 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Config config = parse_config(text, "fuzz.toml");
     (void)inbox_path(config);
     if (!same_source(config.source, config.source)) fuzz::fail("a source differs from itself");
-  } catch (const Error&) {
+    fuzz::note(std::string("config of a ") + to_string(config.source.kind) + " source");
+  } catch (const Error& e) {
+    fuzz::note(std::string("refused: ") + e.what());
   }
   return 0;
 }

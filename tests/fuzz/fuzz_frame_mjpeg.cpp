@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "base/error.hpp"
@@ -50,12 +51,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   frame.width = width;
   frame.height = height;
 
-  if (frame_defect(frame.fourcc, frame.width, frame.height, 0, frame.bytes)) return 0;
+  if (const auto defect = frame_defect(frame.fourcc, frame.width, frame.height, 0, frame.bytes)) {
+    fuzz::note("defect: " + *defect);
+    return 0;
+  }
   try {
     const cv::Mat bgr = to_bgr(frame);
     if (bgr.type() != CV_8UC3 || bgr.cols != frame.width || bgr.rows != frame.height)
       fuzz::fail("to_bgr gave no BGR image of the stream's size");
-  } catch (const Error&) {
+    fuzz::note("converted " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+  } catch (const Error& e) {
+    fuzz::note(std::string("refused: ") + e.what());
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 
 #include "base/error.hpp"
 #include "fuzz_support.hpp"
@@ -31,7 +32,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!header) fuzz::fail("decode_image accepted what read_image_header refused");
     if (bgr.cols != header->width || bgr.rows != header->height)
       fuzz::fail("decoded size differs from the header's");
-  } catch (const Error&) {
+    fuzz::note("decoded " + header->format + " " + std::to_string(bgr.cols) + "x" +
+               std::to_string(bgr.rows));
+  } catch (const Error& e) {
+    fuzz::note(std::string("refused: ") + e.what());
   }
   return 0;
 }

@@ -5,13 +5,15 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <span>
+#include <string>
 
 #include "base/error.hpp"
 #include "fuzz_support.hpp"
 #include "io/image_decode.hpp"
 
 namespace {
-constexpr std::int64_t max_pixels = std::int64_t{1} << 20;
+// 256x256: masks the size of the seeds and larger, without slowing every run down.
+constexpr std::int64_t max_pixels = std::int64_t{1} << 16;
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -23,7 +25,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const int set = cv::countNonZero(mask);
     const int full = cv::countNonZero(mask == 255);
     if (set != full) fuzz::fail("mask holds values other than 0 and 255");
-  } catch (const Error&) {
+    fuzz::note("mask of " + std::to_string(set) + " object pixels");
+  } catch (const Error& e) {
+    fuzz::note(std::string("refused: ") + e.what());
   }
   return 0;
 }

@@ -18,13 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                             render::View::iso};
   fuzz::Reader in(data, size);
   const std::uint8_t selector = in.u8();
-  const auto path =
-      fuzz::scratch_file(std::string("model.") + formats[selector % 4], in.rest());
+  const auto path = fuzz::scratch_file(std::string("model.") + formats[selector % 4], in.rest());
   try {
     const Model model = read_model(path);
     const cv::Mat view = render::render_model(model, views[(selector >> 2) % 3], {48, 36});
     if (view.cols != 48 || view.rows != 36) fuzz::fail("render_model ignored the size");
-  } catch (const Error&) {
+    fuzz::note("rendered a model of " + std::to_string(model.n_vertices()) + " vertices");
+  } catch (const Error& e) {
+    fuzz::note(std::string("refused: ") + e.what());
   }
   return 0;
 }

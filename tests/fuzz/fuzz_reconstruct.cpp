@@ -77,7 +77,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (const int v : face)
         if (v < 0 || static_cast<std::size_t>(v) >= n)
           fuzz::fail("face names vertex " + std::to_string(v) + " of " + std::to_string(n));
-  } catch (const Error&) {
+    fuzz::note(params.mode + ": " + std::to_string(n) + " vertices, " +
+               std::to_string(r.mesh.faces.size()) + " faces");
+  } catch (const Error& e) {
+    fuzz::note(std::string("refused: ") + e.what());
   }
   return 0;
 }

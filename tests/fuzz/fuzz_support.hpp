@@ -24,6 +24,12 @@ namespace shadescan::fuzz {
   std::abort();
 }
 
+// With SHADESCAN_FUZZ_VERBOSE set (e.g. when replaying one reproducer), what an input gave.
+inline void note(const std::string& what) {
+  static const bool verbose = std::getenv("SHADESCAN_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "fuzz: %s\n", what.c_str());
+}
+
 // $TMPDIR/shadescan-fuzz-XXXXXX, one per process, removed at a normal exit.
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {

@@ -1,7 +1,8 @@
 // Writes the seed corpora of the fuzz targets into corpus/<target>/ (run once; the output is
 // checked in): small images, masks, camera frames, models and block images. The TOML seeds of
 // the config target are hand-written files, not made here.
-//   cmake --build build-fuzz --target make_fuzz_seeds && build-fuzz/tests/fuzz/make_fuzz_seeds tests/fuzz/corpus
+//   cmake --build build-fuzz --target make_fuzz_seeds && build-fuzz/tests/fuzz/make_fuzz_seeds
+//   tests/fuzz/corpus
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -27,7 +28,8 @@ void put(const std::string& target, const std::string& name, const Bytes& bytes)
   const fs::path dir = root / target;
   fs::create_directories(dir);
   std::ofstream(dir / name, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
 Bytes encode(const std::string& ext, const cv::Mat& image, const std::vector<int>& params = {}) {
@@ -75,7 +77,9 @@ Bytes strip_dht(const Bytes& jpeg) {
   return out;
 }
 
-Bytes le16(int v) { return {static_cast<unsigned char>(v & 0xFF), static_cast<unsigned char>((v >> 8) & 0xFF)}; }
+Bytes le16(int v) {
+  return {static_cast<unsigned char>(v & 0xFF), static_cast<unsigned char>((v >> 8) & 0xFF)};
+}
 
 Bytes raw_frame(int format, int w, int h, int stride, const Bytes& pixels) {
   Bytes b{static_cast<unsigned char>(format)};
@@ -141,14 +145,15 @@ int main(int argc, char** argv) {
   put("image_decode", "grey.jpg", encode(".jpg", grey));
   put("image_decode", "restart.jpg", encode(".jpg", img, {cv::IMWRITE_JPEG_RST_INTERVAL, 2}));
   put("image_decode", "truncated-eoi.jpg",
-      cat(Bytes(jpeg.begin(), jpeg.begin() + static_cast<long>(jpeg.size() / 2)), {0xFF, 0xD9}));
+      cat(Bytes(jpeg.begin(), jpeg.begin() + static_cast<long>(jpeg.size() * 3 / 4)),
+          {0xFF, 0xD9}));
   put("image_decode", "lossy.webp", encode(".webp", img, {cv::IMWRITE_WEBP_QUALITY, 80}));
   put("image_decode", "lossless.webp", encode(".webp", img, {cv::IMWRITE_WEBP_QUALITY, 101}));
   put("image_decode", "alpha.webp", encode(".webp", rgba, {cv::IMWRITE_WEBP_QUALITY, 101}));
   put("image_decode", "refused.bmp", {'B', 'M', 0, 0, 0, 0});
   put("image_decode", "refused.gif", {'G', 'I', 'F', '8', '9', 'a'});
 
-  // mask: binary masks in each format, and a bundled sample's mask.
+  // mask: binary masks in each format.
   cv::Mat mask(24, 32, CV_8UC1, cv::Scalar(0));
   cv::circle(mask, {16, 12}, 8, cv::Scalar(255), cv::FILLED);
   cv::circle(mask, {16, 12}, 3, cv::Scalar(0), cv::FILLED);
@@ -158,8 +163,10 @@ int main(int argc, char** argv) {
   cv::Mat mask_rgb;
   cv::cvtColor(mask, mask_rgb, cv::COLOR_GRAY2BGR);
   put("mask", "ring-rgb.png", encode(".png", mask_rgb));
-  const fs::path sample = fs::path(SHADESCAN_SOURCE_DIR) / "samples/sphere-plate-mask.png";
-  if (fs::exists(sample)) put("mask", "sphere-plate-mask.png", read_all(sample));
+  cv::Mat two_rings(48, 64, CV_8UC1, cv::Scalar(255));
+  cv::circle(two_rings, {20, 24}, 12, cv::Scalar(0), 3);
+  cv::rectangle(two_rings, {40, 10}, {60, 40}, cv::Scalar(0), cv::FILLED);
+  put("mask", "inverted.png", encode(".png", two_rings));
 
   // frame_mjpeg: flag byte, [width, height], frame.
   const cv::Mat frame_img = scene(64, 48);
@@ -219,15 +226,18 @@ int main(int argc, char** argv) {
     return b;
   };
   const Bytes disc = block(8, 8, 6,
-                           {"........", "..####..", ".##++##.", ".#++++#.", ".#++rr#.",
-                            ".##++##.", "..####..", "........"});
-  const Bytes speck = block(16, 16, 4, {"................", "................", "................",
-                                        "................", "................", "................",
-                                        "................", ".......#........"});
-  const Bytes pinched = block(8, 8, 6, {"........", ".##.....", ".##.....", "...##...",
-                                        "...##...", ".....++.", ".....++.", "........"});
-  const Bytes ring = block(8, 8, 6, {"........", ".######.", ".#....#.", ".#....#.", ".#....#.",
-                                     ".#....#.", ".######.", "........"});
+                           {"........", "..####..", ".##++##.", ".#++++#.", ".#++rr#.", ".##++##.",
+                            "..####..", "........"});
+  const Bytes speck =
+      block(16, 16, 4,
+            {"................", "................", "................", "................",
+             "................", "................", "................", ".......#........"});
+  const Bytes pinched = block(8, 8, 6,
+                              {"........", ".##.....", ".##.....", "...##...", "...##...",
+                               ".....++.", ".....++.", "........"});
+  const Bytes ring = block(8, 8, 6,
+                           {"........", ".######.", ".#....#.", ".#....#.", ".#....#.", ".#....#.",
+                            ".######.", "........"});
   const Bytes two = block(8, 4, 6, {"........", ".##..++.", ".##..++.", "........"});
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const auto mode = static_cast<unsigned char>(m);

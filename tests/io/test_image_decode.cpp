@@ -106,8 +106,8 @@ TEST(ImageHeader, OtherFormatsRefusedByName) {
            {".bmp", "BMP"}, {".ppm", "PNM"}, {".pgm", "PNM"}, {".tiff", "TIFF"}}) {
     std::string msg;
     const cv::Mat picture = ext == ".pgm" ? cv::Mat(H, W, CV_8UC1, cv::Scalar(9)) : gradient();
-    EXPECT_EQ(test::thrown_kind([&] { decode_image(encode(ext, picture), limit); }, &msg),
-              ErrorKind::bad_input)
+    const Bytes bytes = encode(ext, picture);
+    EXPECT_EQ(test::thrown_kind([&] { decode_image(bytes, limit); }, &msg), ErrorKind::bad_input)
         << ext;
     EXPECT_NE(msg.find("unsupported image format: " + name), std::string::npos) << msg;
   }

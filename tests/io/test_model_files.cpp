@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
@@ -101,6 +103,37 @@ class ModelIo : public ::testing::Test {
   fs::path dir;
   Model model = two_triangles();
 };
+
+// Found by fuzzing (tests/fuzz/crashes/model_read, issue 11: `render` crashed on 11 of 400
+// mutated model files): OpenMesh's .om reader wrote out of bounds or asserted, its .ply header
+// reader never returned. Each is now a clear bad_input, and this process lives on.
+TEST(ModelRead, DamagedFilesOpenMeshCannotReadSafelyAreBadInput) {
+  const char* source = std::getenv("SHADESCAN_SOURCE_DIR");
+  ASSERT_NE(source, nullptr) << "run through ctest";
+  static const char* const formats[4] = {"om", "ply", "obj", "stl"};
+  const fs::path crashes = fs::path(source) / "tests" / "fuzz" / "crashes" / "model_read";
+  const fs::path dir =
+      fs::temp_directory_path() / ("shadescan-model-read-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  int tried = 0;
+  for (const auto& entry : fs::directory_iterator(crashes)) {
+    if (entry.path().extension() == ".md") continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_FALSE(bytes.empty());
+    // The fuzz input: a format byte, then the file.
+    const fs::path file =
+        dir / ("model." + std::string(formats[static_cast<unsigned char>(bytes[0]) % 4]));
+    std::ofstream(file, std::ios::binary) << bytes.substr(1);
+    std::string msg;
+    EXPECT_EQ(test::thrown_kind([&] { read_model(file); }, &msg), ErrorKind::bad_input)
+        << entry.path();
+    EXPECT_NE(msg.find(file.string()), std::string::npos) << msg;
+    ++tried;
+  }
+  fs::remove_all(dir);
+  EXPECT_GE(tried, 3);
+}
 
 TEST(ModelFormats, ListAndExtensions) {
   EXPECT_EQ(model_formats(), (std::vector<std::string>{"om", "ply", "obj", "stl"}));
