@@ -129,13 +129,14 @@ def main():
         for stage in STAGES:
             for size in ("480", "1080"):
                 if (stage, size) in stages:
-                    rows.append((f"pipeline stage {stage}, {size}p (CPU, one core)",
+                    rows.append((f"pipeline stage {stage}, {size}p (ms CPU, one core)",
                                  stages[(stage, size)]))
-        for index, mode in enumerate(["paper", "value", "gray"]):
+        for index, mode in enumerate(["paper", "value", "color-sfs"]):  # the bench's kModes
             for size in ("480", "1080"):
                 key = ("Reconstruct", size, str(index))
                 if key in stages:
-                    rows.append((f"pipeline whole, `{mode}`, {size}p (CPU, one core)", stages[key]))
+                    rows.append((f"pipeline whole, `{mode}`, {size}p (ms CPU, one core)",
+                                 stages[key]))
         frames = work / "frames"
         frames.mkdir()
         scenes = ["lettered-dome", "sphere-plate", "vase", "patches", "concave", "two-objects"]
@@ -147,10 +148,14 @@ def main():
         many = replay_fps(build, frames, 200, cores, 10, args.runs, work)
         rows.append(("daemon replay, 200 frames 640x480, `workers = 1` (frames/s)", one))
         rows.append((f"daemon replay, 200 frames 640x480, `workers = {cores}` (frames/s)", many))
-        rows.append((f"speed-up of {cores} workers over 1", many / one))
+        rows.append((f"speed-up of {cores} workers over 1 (x)", many / one))
         counts = [int(c) for c in args.rss_frames.split(",")]
-        for count, rss in rss_after(build, frames, counts, work).items():
+        found = rss_after(build, frames, counts, work)
+        for count, rss in found.items():
             rows.append((f"daemon RSS after {count} frames (MiB)", rss))
+        if len(counts) == 2 and all(c in found for c in counts):
+            rows.append((f"RSS growth from {counts[0]} to {counts[1]} frames (%)",
+                         100 * (found[counts[1]] / found[counts[0]] - 1)))
     print("| measure | median |")
     print("|---|---|")
     for name, value in rows:
