@@ -282,7 +282,8 @@ class WatchSource final : public Source {
     struct stat st {};
     if (::lstat(from.c_str(), &st) != 0) return false;  // gone already
     if (S_ISDIR(st.st_mode)) return false;              // folders are not inputs
-    if (!announced && being_written(from)) return false;
+    // Only a regular file is opened to ask: opening a device may act, and fifos never settle.
+    if (!announced && S_ISREG(st.st_mode) && being_written(from)) return false;
     const fs::path to = options_.processing / name;
     if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) != 0) {
       if (errno != ENOENT && errno != EEXIST)

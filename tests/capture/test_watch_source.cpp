@@ -2,6 +2,7 @@
 // quarantine after repeated crashes, symlinks never followed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -212,6 +213,21 @@ TEST(WatchSource, QuarantineAndDoneNeverReplaceEarlierInputs) {
   }
   EXPECT_EQ(names(f.dir / "failed"), (std::vector<std::string>{"bad.png", "bad.png~1"}));
   EXPECT_EQ(names(f.dir / "done"), (std::vector<std::string>{"good.png", "good.png~1"}));
+}
+
+// Issue 11 (low): an mtime after 2262 wrapped the nanosecond clock into the past.
+TEST(WatchSource, FarFutureModificationTimeIsClampedNotWrapped) {
+  Folders f;
+  std::filesystem::create_directories(f.dir / "inbox");
+  test::write_disc(f.dir / "future.png", 1);
+  const timespec times[2] = {{0, UTIME_OMIT}, {10'000'000'000, 0}};  // year 2286
+  ASSERT_EQ(::utimensat(AT_FDCWD, (f.dir / "future.png").c_str(), times, 0), 0);
+  std::filesystem::rename(f.dir / "future.png", f.dir / "inbox" / "future.png");
+  const auto source = make_watch_source(f.options());
+  std::optional<Frame> frame = next_frame(*source);
+  ASSERT_TRUE(frame);
+  const auto year_2200 = std::chrono::system_clock::time_point(std::chrono::seconds(7'258'118'400));
+  EXPECT_GT(frame->captured_at, year_2200);
 }
 
 TEST(WatchSource, InboxInsideTheSpoolIsRefused) {

@@ -156,6 +156,12 @@ INSTANTIATE_TEST_SUITE_P(
                     BadCase{"[source]\nloop = -2\n", "source.loop"},
                     BadCase{"[source]\nloop = 1.5\n", "source.loop"},
                     BadCase{"[source]\nmax_fps = -1\n", "source.max_fps"},
+                    // Issue 11 (low): below ~1e-10 the frame period overflowed a duration cast.
+                    BadCase{"[source]\nmax_fps = 1e-12\n", "source.max_fps"},
+                    BadCase{"[source]\nkind = \"replay\"\npath = \"/x\"\nfps = 1e-9\n",
+                            "source.fps"},
+                    BadCase{"[pipeline]\nworkers = -1\n", "pipeline.workers"},
+                    BadCase{"[pipeline]\nworkers = 65\n", "pipeline.workers"},
                     BadCase{"[source]\nafter = \"shred\"\n", "source.after"},
                     BadCase{"[source]\nattempts = 0\n", "source.attempts"},
                     BadCase{"[source]\nlive = 1\n", "source.live"},
