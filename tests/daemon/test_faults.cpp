@@ -2,6 +2,8 @@
 // path that cannot be created. Every wait is bounded.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sys/mount.h>
 #include <unistd.h>
 
@@ -157,7 +159,16 @@ TEST(Faults, FullDiskLeavesNoPartialFilesKeepsInputsAndResumes) {
   EXPECT_NE(status["last_error"].get<std::string>().find("No space left"), std::string::npos)
       << status.dump();
   EXPECT_TRUE(names(spool / "out").empty()) << "partial files in out/";
-  for (const std::string& n : names(spool / "tmp")) EXPECT_EQ(n, "status.json");
+  // A worker may still be staging the frame it had when the disk filled; its failed staging
+  // leaves nothing behind.
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const std::vector<std::string> left = names(spool / "tmp");
+        return std::all_of(left.begin(), left.end(),
+                           [](const std::string& n) { return n == "status.json"; });
+      },
+      5s))
+      << "staging left behind in tmp/";
   EXPECT_EQ(unfinished(spool), 3u) << "inputs must be kept";
   EXPECT_TRUE(names(spool / "failed").empty());
 
