@@ -225,11 +225,16 @@ class LiveReplay final : public Source {
   }
 
   std::optional<Frame> next(std::chrono::milliseconds timeout) override {
-    const bool ended = played_out_;  // read first: every put happened before it was set
     std::optional<RecordedFrame> recorded = slot_.take_until(Clock::now() + timeout);
     if (!recorded) {
-      if (ended) set_state(SourceState::finished);
-      return std::nullopt;
+      // Every put happened before played_out_ was set: once it is, one more look at the slot
+      // finds the last frame if it came meanwhile, and otherwise the replay is over.
+      if (!played_out_) return std::nullopt;
+      recorded = slot_.take_until(Clock::now());
+      if (!recorded) {
+        set_state(SourceState::finished);
+        return std::nullopt;
+      }
     }
     Frame frame = decoded(std::move(*recorded), max_pixels_, encoded_);
     std::lock_guard lock(mutex_);

@@ -1,3 +1,8 @@
+# SHADESCAN_SANITIZED: tests of memory footprint and start-up time know a sanitizer runtime is
+# there (ASan's quarantine holds freed memory; its start-up comes before any code of ours).
+if(SHADESCAN_SANITIZE)
+  add_compile_definitions(SHADESCAN_SANITIZED)
+endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

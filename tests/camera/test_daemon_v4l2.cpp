@@ -193,7 +193,9 @@ TEST_F(DaemonV4l2, HundredUnplugCyclesLeaveFdsAndMemoryFlat) {
               fds_late, rss_early, rss_late);
   EXPECT_LT(fds_early, 1 << 20);
   EXPECT_LE(fds_late, fds_early);
+#ifndef SHADESCAN_SANITIZED  // ASan keeps freed memory in quarantine: RSS says nothing there
   EXPECT_LT(rss_late - rss_early, 8192);
+#endif
   EXPECT_EQ(daemon.terminate().first, 0);
 }
 

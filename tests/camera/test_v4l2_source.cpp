@@ -237,7 +237,9 @@ TEST_F(V4l2SourceTest, HundredUnplugCyclesLeaveFdsAndMemoryFlat) {
     std::printf("fds before %d, max early %d, max late %d; RSS at 10 %ld KiB, at 100 %ld KiB\n",
                 fds_before, fds_max_early, fds_max_late, rss_at_10, rss_at_100);
     EXPECT_LE(fds_max_late, fds_max_early);
+#ifndef SHADESCAN_SANITIZED  // ASan keeps freed memory in quarantine: RSS says nothing there
     EXPECT_LT(rss_at_100 - rss_at_10, 4096);  // bounded: no per-cycle leak of buffers
+#endif
   }
   EXPECT_EQ(test::open_fd_count(), fds_before);
 }

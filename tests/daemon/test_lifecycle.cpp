@@ -22,7 +22,15 @@ std::string watch_config(const fs::path& dir, const std::string& pipeline) {
 // comes while the daemon's libraries load, while it reads its configuration or opens the spool
 // waits for the loop, which then stops cleanly. Only a signal sent before the launcher ran its
 // first instruction kills it: nothing in a process can catch that one, and systemd counts
-// death by SIGTERM as a clean stop. At 0 ms that race is allowed; after it, it is not.
+// death by SIGTERM as a clean stop. At 0 ms that race is allowed (under the sanitizers, whose
+// runtime starts first, up to 50 ms); after it, it is not.
+#ifdef SHADESCAN_SANITIZED
+// ASan's runtime maps its shadow memory before the launcher's first instruction: tens of ms.
+constexpr int race_window_ms = 50;
+#else
+constexpr int race_window_ms = 0;
+#endif
+
 TEST(Lifecycle, SigtermAtAnyMomentOfStartUpIsAnsweredWithExitZero) {
   TempDir dir;
   write_text(dir / "cfg.toml", watch_config(dir.path(), ""));
@@ -35,7 +43,7 @@ TEST(Lifecycle, SigtermAtAnyMomentOfStartUpIsAnsweredWithExitZero) {
     const std::optional<int> code = daemon.wait(5s);
     ASSERT_TRUE(code) << "still running 5 s after SIGTERM at " << delay_ms << " ms";
     EXPECT_LT(std::chrono::steady_clock::now() - sent, 5s);
-    if (delay_ms == 0 && *code == -SIGTERM) continue;
+    if (delay_ms <= race_window_ms && *code == -SIGTERM) continue;
     EXPECT_EQ(*code, 0) << "SIGTERM at " << delay_ms << " ms\n" << daemon.log();
   }
 }

@@ -9,6 +9,12 @@ add_library(fakev4l2 SHARED
 )
 target_link_libraries(fakev4l2 PRIVATE ${OpenCV_LIBS} ${CMAKE_DL_LIBS} Threads::Threads
   shadescan_warnings)
+# Preloaded into tools such as v4l2-ctl and sh, which carry no sanitizer runtime: the fake is
+# never instrumented, whatever SHADESCAN_SANITIZE says.
+if(SHADESCAN_SANITIZE)
+  target_compile_options(fakev4l2 PRIVATE -fno-sanitize=all)
+  target_link_options(fakev4l2 PRIVATE -fno-sanitize=all)
+endif()
 # Preloaded into tools such as v4l2-ctl: export only the interposed C symbols.
 # A fixed place, so tests configured before this folder can name it in LD_PRELOAD.
 set_target_properties(fakev4l2 PROPERTIES CXX_VISIBILITY_PRESET hidden
