@@ -247,6 +247,10 @@ Model requested_model() {
 // In the child: OpenMesh reads the untrusted file and writes the mesh to `out` as .om, after one
 // byte of what the file held. Never returns.
 [[noreturn]] void read_in_child(const fs::path& path, int out) {
+  // Die by the signal, quietly: a crash handler inherited from the parent (a fuzzer's, a crash
+  // reporter's) must not take this child's death for the parent's.
+  for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP})
+    std::signal(sig, SIG_DFL);
   try {
     Model m = requested_model();
     Options opt = read_options();

@@ -2,6 +2,7 @@
 
 #include <linux/videodev2.h>
 
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
@@ -23,6 +24,13 @@ std::string fourcc_name(std::uint32_t fourcc) {
 // The frame's own header must give the negotiated size: a damaged or hostile frame claiming
 // 7000x7000 would otherwise make every frame cost 150 MB before anything could refuse it.
 cv::Mat decode_mjpeg(const RawFrame& frame) {
+  // 8192x8192: beyond every camera (8K video is 33 MP); a driver that negotiated more is refused
+  // before 200 MB per frame are spent on it.
+  constexpr std::int64_t max_camera_pixels = std::int64_t{8192} * 8192;
+  if (std::int64_t{frame.width} * frame.height > max_camera_pixels)
+    throw Error(ErrorKind::bad_input, "MJPEG stream of " + std::to_string(frame.width) + "x" +
+                                          std::to_string(frame.height) +
+                                          ": larger than any camera's");
   const std::vector<unsigned char> jpeg = with_standard_huffman_tables(frame.bytes);
   const ImageHeader header = jpeg_header(jpeg);
   if (header.width != frame.width || header.height != frame.height)
