@@ -4,6 +4,17 @@
 
 #include "io/model_files.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SHADESCAN_SANITIZER_HOOKS
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+#define SHADESCAN_SANITIZER_HOOKS
+#endif
+#endif
+#ifdef SHADESCAN_SANITIZER_HOOKS
+#include <sanitizer/common_interface_defs.h>
+#endif
+
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/wait.h>
@@ -251,6 +262,11 @@ Model requested_model() {
   // reporter's) must not take this child's death for the parent's.
   for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP})
     std::signal(sig, SIG_DFL);
+#ifdef SHADESCAN_SANITIZER_HOOKS
+  // Under a sanitizer, what it finds in OpenMesh here is this child's report: the fuzzer's death
+  // callback (which saves the input as the parent's crash) is not this child's to run.
+  __sanitizer_set_death_callback(nullptr);
+#endif
   try {
     Model m = requested_model();
     Options opt = read_options();
