@@ -152,5 +152,22 @@ TEST(FrameConvert, FramesOpenCvWouldRefuseAreBadInput) {
   EXPECT_THROW(to_bgr(frame), Error);
 }
 
+// Found by the fuzz smoke: a stream claiming 60000x60000 decoded its frames in full (11 GB).
+TEST(FrameConvert, MjpegStreamBeyondAnyCameraIsRefusedBeforeDecoding) {
+  std::vector<unsigned char> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30)), jpeg));
+  RawFrame frame;
+  frame.fourcc = V4L2_PIX_FMT_MJPEG;
+  frame.width = 9000;
+  frame.height = 9000;
+  frame.bytes = jpeg;
+  try {
+    to_bgr(frame);
+    FAIL() << "decoded a 9000x9000 stream's frame";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than any camera"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace shadescan
