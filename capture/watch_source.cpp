@@ -118,7 +118,7 @@ class WatchSource final : public Source {
       if (!resumed_.empty()) {
         std::string name = std::move(resumed_.front());
         resumed_.pop_front();
-        if (std::optional<Frame> frame = take(name, true)) return frame;
+        if (std::optional<Frame> frame = take(name)) return frame;
         continue;
       }
       while (!pending_.empty()) {
@@ -128,7 +128,7 @@ class WatchSource final : public Source {
         const bool announced = seen != pending_names_.end() && seen->second;
         pending_names_.erase(name);
         if (claim(name, announced)) {
-          if (std::optional<Frame> frame = take(name, false)) return frame;
+          if (std::optional<Frame> frame = take(name)) return frame;
         }
       }
       const auto left =
@@ -296,7 +296,7 @@ class WatchSource final : public Source {
   // The attempt is counted, durably, before the input is read: a run that dies reading or
   // decoding it has tried it. An input that stopped the daemon `attempts` times is quarantined
   // instead of stopping it forever.
-  std::optional<Frame> take(const std::string& name, bool /*resumed*/) {
+  std::optional<Frame> take(const std::string& name) {
     const fs::path path = options_.processing / name;
     Frame frame;
     frame.origin = name;

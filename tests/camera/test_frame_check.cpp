@@ -83,16 +83,22 @@ TEST(FrameConvert, UndecodableMjpegIsBadInputNotACrash) {
   }
 }
 
+// A 64x48 MJPEG frame in a stream of the given size.
+RawFrame mjpeg_frame(int width, int height) {
+  std::vector<unsigned char> jpeg;
+  EXPECT_TRUE(cv::imencode(".jpg", cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30)), jpeg));
+  RawFrame frame;
+  frame.fourcc = V4L2_PIX_FMT_MJPEG;
+  frame.width = width;
+  frame.height = height;
+  frame.bytes = jpeg;
+  return frame;
+}
+
 // Issue 11: a 21 KB frame claiming 7000x7000 took the daemon from 88 MB to 738 MB. A frame whose
 // own header differs from the negotiated size is refused before it is decompressed.
 TEST(FrameConvert, MjpegOfAnotherSizeThanTheStreamIsRefused) {
-  std::vector<unsigned char> jpeg;
-  ASSERT_TRUE(cv::imencode(".jpg", cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30)), jpeg));
-  RawFrame frame;
-  frame.fourcc = V4L2_PIX_FMT_MJPEG;
-  frame.width = 64;
-  frame.height = 48;
-  frame.bytes = jpeg;
+  RawFrame frame = mjpeg_frame(64, 48);
   EXPECT_EQ(to_bgr(frame).size(), cv::Size(64, 48));
   frame.width = 32;  // the stream negotiated 32x24; the frame says 64x48
   frame.height = 24;
@@ -154,13 +160,7 @@ TEST(FrameConvert, FramesOpenCvWouldRefuseAreBadInput) {
 
 // Found by the fuzz smoke: a stream claiming 60000x60000 decoded its frames in full (11 GB).
 TEST(FrameConvert, MjpegStreamBeyondAnyCameraIsRefusedBeforeDecoding) {
-  std::vector<unsigned char> jpeg;
-  ASSERT_TRUE(cv::imencode(".jpg", cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 200, 30)), jpeg));
-  RawFrame frame;
-  frame.fourcc = V4L2_PIX_FMT_MJPEG;
-  frame.width = 9000;
-  frame.height = 9000;
-  frame.bytes = jpeg;
+  const RawFrame frame = mjpeg_frame(9000, 9000);
   try {
     to_bgr(frame);
     FAIL() << "decoded a 9000x9000 stream's frame";
