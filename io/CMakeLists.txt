@@ -10,8 +10,8 @@ shadescan_library(shadescan_images
   PRIVATE PkgConfig::TURBOJPEG PkgConfig::PNG PkgConfig::WEBP opencv_imgproc)
 
 shadescan_library(shadescan_models
-  HEADERS model.hpp model_files.hpp
-  SOURCES model.cpp model_files.cpp
+  HEADERS model.hpp model_files.hpp model_transfer.hpp ply_header.hpp
+  SOURCES model.cpp model_files.cpp model_transfer.cpp ply_header.cpp
   PUBLIC shadescan_pipeline shadescan_base OpenMeshCore
   PRIVATE shadescan_images)
 # OpenMesh's headers are not warning-clean under -Wpedantic: include them as system headers.

@@ -28,6 +28,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <initializer_list>
 #include <mutex>
 #include <sstream>
@@ -37,6 +38,8 @@
 #include "base/files.hpp"
 #include "base/owned_fd.hpp"
 #include "base/text.hpp"
+#include "io/model_transfer.hpp"
+#include "io/ply_header.hpp"
 #include "io/png_file.hpp"
 
 namespace shadescan {
@@ -236,16 +239,6 @@ std::vector<fs::path> write_model(const Model& model, const fs::path& dir, const
 
 namespace {
 
-// What a model file held, beside its mesh: OpenMesh's read options as three bits.
-constexpr unsigned char held_colors = 1, held_texcoords = 2, held_normals = 4;
-
-Options read_options() {
-  Options opt = Options::VertexColor;
-  opt += Options::VertexTexCoord;
-  opt += Options::VertexNormal;
-  return opt;
-}
-
 Model requested_model() {
   Model m;
   m.request_vertex_colors();
@@ -255,8 +248,8 @@ Model requested_model() {
   return m;
 }
 
-// In the child: OpenMesh reads the untrusted file and writes the mesh to `out` as .om, after one
-// byte of what the file held. Never returns.
+// In the child: OpenMesh reads the untrusted file and writes the mesh to `out` as plain arrays
+// (model_transfer.hpp). Never returns.
 [[noreturn]] void read_in_child(const fs::path& path, int out) {
   // Die by the signal, quietly: a crash handler inherited from the parent (a fuzzer's, a crash
   // reporter's) must not take this child's death for the parent's.
@@ -269,18 +262,18 @@ Model requested_model() {
 #endif
   try {
     Model m = requested_model();
-    Options opt = read_options();
+    Options opt = Options::VertexColor;
+    opt += Options::VertexTexCoord;
+    opt += Options::VertexNormal;
     bool ok = false;
     {
       const QuietOpenMesh quiet;
       ok = OpenMesh::IO::read_mesh(m, path.string(), opt);
     }
     if (!ok) std::_Exit(3);
-    const unsigned char held = (opt.check(Options::VertexColor) ? held_colors : 0) |
-                               (opt.check(Options::VertexTexCoord) ? held_texcoords : 0) |
-                               (opt.check(Options::VertexNormal) ? held_normals : 0);
-    std::string bytes(1, static_cast<char>(held));
-    bytes += serialise(m, "om", om_options(m));
+    const std::string bytes =
+        flatten_model(m, {opt.check(Options::VertexColor), opt.check(Options::VertexTexCoord),
+                          opt.check(Options::VertexNormal)});
     for (std::size_t done = 0; done < bytes.size();) {
       const ssize_t n = ::write(out, bytes.data() + done, bytes.size() - done);
       if (n < 0 && errno == EINTR) continue;
@@ -293,6 +286,15 @@ Model requested_model() {
   }
 }
 
+// The first megabyte of a file (all of a .ply header, however many comments it has).
+std::string file_head(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(std::size_t{1} << 20, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  return head;
+}
+
 // A reader that does not finish in this time is taken for one of OpenMesh's hangs: 2 s, and a
 // second more for every 10 MB (a million-face .om reads in well under that).
 std::chrono::milliseconds read_timeout(std::uintmax_t file_bytes) {
@@ -302,10 +304,12 @@ std::chrono::milliseconds read_timeout(std::uintmax_t file_bytes) {
 }  // namespace
 
 // OpenMesh's readers trust their input: fuzzing found a heap write out of bounds and an assert in
-// the .om reader, and a .ply header reader that never returns. A model file may come from
+// the .om reader, and .ply headers its reader never returns from. A model file may come from
 // anywhere, so OpenMesh reads it in a child process: a crash, abort or hang there costs a clear
-// error here, not the program. The child hands the mesh back as .om written by OpenMesh itself
-// from a mesh in memory, which is what the parent then reads.
+// error here, not the program. The child hands the mesh back as plain arrays that the parent
+// checks in full before it builds its own mesh from them: the child's mesh may be as damaged as
+// the file (fuzzing found faces naming vertices that were not there). A .ply header is checked
+// here first, so that the hangs known cost no time-out.
 Model read_model(const fs::path& path) {
   const std::string ext = lowercase_extension(path);
   if (!is_model_format(ext))
@@ -317,6 +321,14 @@ Model read_model(const fs::path& path) {
   const auto refuse = [&](const std::string& why) {
     throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": " + why);
   };
+
+  if (ext == "ply") {
+    try {
+      check_ply_header(file_head(path), fs::file_size(path, ec));
+    } catch (const Error& e) {
+      refuse(e.what());
+    }
+  }
 
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(ErrorKind::io, "pipe: " + errno_text(errno));
@@ -358,26 +370,15 @@ Model read_model(const fs::path& path) {
   if (!WIFEXITED(status) || WEXITSTATUS(status) == 3 || bytes.empty())
     refuse("not a valid ." + ext);
 
-  const auto held = static_cast<unsigned char>(bytes[0]);
-  Model m = requested_model();
-  Options opt = read_options();
-  bool ok = false;
-  {
-    const QuietOpenMesh quiet;
-    std::istringstream in(bytes.substr(1), std::ios::in | std::ios::binary);
-    ok = OpenMesh::IO::read_mesh(m, in, ".om", opt);
+  std::string damage;
+  try {
+    const QuietOpenMesh quiet;  // add_face reports the faces it refuses on omerr
+    return unflatten_model(bytes);
+  } catch (const Error& e) {
+    damage = e.what();
   }
-  if (!ok) refuse("not a valid ." + ext);
-
-  // Keep only what the file held, so has_vertex_colors() and friends tell the truth.
-  if (!(held & held_colors)) m.release_vertex_colors();
-  if (!(held & held_texcoords)) m.release_vertex_texcoords2D();
-  if (held & held_normals) {
-    m.update_face_normals();
-  } else {
-    m.update_normals();
-  }
-  return m;
+  refuse("damaged ." + ext + " file (" + damage + ")");
+  return {};  // not reached: refuse throws
 }
 
 }  // namespace shadescan

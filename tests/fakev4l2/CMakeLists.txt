@@ -34,6 +34,7 @@ foreach(src ${fakev4l2_tests})
     target_link_libraries(fakev4l2_${name} PRIVATE GTest::gtest_main)
   endif()
   target_link_libraries(fakev4l2_${name} PRIVATE Threads::Threads shadescan_warnings)
+  target_include_directories(fakev4l2_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(fakev4l2_${name} PRIVATE
     FAKEV4L2_LIBRARY="$<TARGET_FILE:fakev4l2>" SHADESCAN_BUILD_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(fakev4l2_${name} fakev4l2)

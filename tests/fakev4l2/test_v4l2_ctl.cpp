@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -20,12 +22,9 @@ struct ToolRun {
   std::string output;
 };
 
-const fs::path kWork = fs::temp_directory_path() / ("fakev4l2-test-" + std::to_string(getpid()));
-
 // Runs v4l2-ctl under the fake (timeout guards against a hang), capturing stdout and stderr.
-ToolRun v4l2_ctl(const std::string& env, const std::string& args) {
-  fs::create_directories(kWork);
-  const fs::path log = kWork / "out.txt";
+ToolRun v4l2_ctl(const fs::path& work, const std::string& env, const std::string& args) {
+  const fs::path log = work / "out.txt";
   const std::string command =
       "env LD_PRELOAD=" FAKEV4L2_LIBRARY " FAKEV4L2_DEVICE=/dev/video-fake0 " + env +
       " timeout 30 v4l2-ctl -d /dev/video-fake0 " + args + " > " + log.string() + " 2>&1";
@@ -49,10 +48,11 @@ class V4l2Ctl : public ::testing::Test {
   void SetUp() override {
     if (std::system("command -v v4l2-ctl > /dev/null") != 0) GTEST_SKIP() << "no v4l2-ctl";
   }
+  shadescan::test::TempDir work;  // removed with what v4l2-ctl wrote when the test ends
 };
 
 TEST_F(V4l2Ctl, ListsFormatsSizesAndRates) {
-  const ToolRun run = v4l2_ctl("", "--list-formats-ext");
+  const ToolRun run = v4l2_ctl(work.path(), "", "--list-formats-ext");
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("'YUYV' (YUYV 4:2:2)"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("'MJPG' (Motion-JPEG, compressed)"), std::string::npos);
@@ -62,7 +62,7 @@ TEST_F(V4l2Ctl, ListsFormatsSizesAndRates) {
 }
 
 TEST_F(V4l2Ctl, ReportsDriverAndCapabilities) {
-  const ToolRun run = v4l2_ctl("", "--info");
+  const ToolRun run = v4l2_ctl(work.path(), "", "--info");
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("Driver name      : fakev4l2"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("Video Capture"), std::string::npos);
@@ -70,8 +70,9 @@ TEST_F(V4l2Ctl, ReportsDriverAndCapabilities) {
 }
 
 TEST_F(V4l2Ctl, StreamsTwentyYuyvFramesThroughMmap) {
-  const fs::path out = kWork / "yuyv.raw";
-  const ToolRun run = v4l2_ctl("", "--stream-mmap --stream-count=20 --stream-to=" + out.string());
+  const fs::path out = work / "yuyv.raw";
+  const ToolRun run =
+      v4l2_ctl(work.path(), "", "--stream-mmap --stream-count=20 --stream-to=" + out.string());
   ASSERT_EQ(run.status, 0) << run.output;
   const std::size_t frame = 640 * 480 * 2;
   EXPECT_EQ(fs::file_size(out), 20 * frame);
@@ -83,8 +84,8 @@ TEST_F(V4l2Ctl, StreamsTwentyYuyvFramesThroughMmap) {
 }
 
 TEST_F(V4l2Ctl, StreamsMjpegAtAChosenSizeWithPoll) {
-  const fs::path out = kWork / "mjpeg.raw";
-  const ToolRun run = v4l2_ctl("",
+  const fs::path out = work / "mjpeg.raw";
+  const ToolRun run = v4l2_ctl(work.path(), "",
                                "--set-fmt-video=width=320,height=240,pixelformat=MJPG "
                                "--stream-mmap --stream-poll --stream-count=5 --stream-to=" +
                                    out.string());
@@ -99,15 +100,16 @@ TEST_F(V4l2Ctl, StreamsMjpegAtAChosenSizeWithPoll) {
 
 TEST_F(V4l2Ctl, StreamsThroughLibv4l2Wrapper) {
   // -w makes v4l2-ctl use libv4l2, which issues raw syscall(SYS_ioctl, ...) calls.
-  const fs::path out = kWork / "wrapped.raw";
-  const ToolRun run = v4l2_ctl("", "-w --stream-mmap --stream-count=5 --stream-to=" + out.string());
+  const fs::path out = work / "wrapped.raw";
+  const ToolRun run =
+      v4l2_ctl(work.path(), "", "-w --stream-mmap --stream-count=5 --stream-to=" + out.string());
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_EQ(fs::file_size(out), 5u * 640 * 480 * 2);
 }
 
 TEST_F(V4l2Ctl, UnplugEndsTheStreamWithoutAHang) {
-  const fs::path out = kWork / "unplug.raw";
-  const ToolRun run = v4l2_ctl("FAKEV4L2_UNPLUG_AFTER=5",
+  const fs::path out = work / "unplug.raw";
+  const ToolRun run = v4l2_ctl(work.path(), "FAKEV4L2_UNPLUG_AFTER=5",
                                "--stream-mmap --stream-count=20 --stream-to=" + out.string());
   EXPECT_NE(run.status, 124) << "v4l2-ctl hung (killed by timeout)";
   EXPECT_EQ(fs::file_size(out), 5u * 640 * 480 * 2);
