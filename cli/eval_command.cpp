@@ -1,4 +1,5 @@
-// shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--set K=V]... [--renders]
+// shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--capture clean|kiosk|both]
+//                [--set K=V]... [--renders]
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -30,6 +31,7 @@ struct EvalArgs {
   std::vector<std::string> modes;
   std::string size = "640x480";
   double noise = 0;
+  std::string capture = "both";
   std::vector<std::string> sets;
   bool renders = false;
   std::vector<std::string> views{"front", "side"};
@@ -47,6 +49,14 @@ void run(const EvalArgs& args) {
   options.modes = args.modes;
   options.size = parse_size(args.size, "--size");
   options.noise_sigma = args.noise;
+  if (args.capture == "both") {
+    options.captures = {"clean", "kiosk"};
+  } else if (args.capture == "clean" || args.capture == "kiosk") {
+    options.captures = {args.capture};
+  } else {
+    throw Error(ErrorKind::usage,
+                "--capture takes clean, kiosk or both, got '" + args.capture + "'");
+  }
   for (const auto& kv : args.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -77,11 +87,12 @@ void run(const EvalArgs& args) {
   eval::write_text_file(out / "eval.csv", eval::csv_table(rows));
   write_png(out / "eval-chart.png", eval::bar_chart(rows));
   std::cout << "NRMSE (correlation) of vertex depths against the true depth, after a "
-               "least-squares affine fit:\n\n"
+               "least-squares affine fit, / footprint IoU against the true mask:\n\n"
             << table;
   for (const auto& r : rows) {
     if (!r.error.empty())
-      std::cerr << "shadescan: " << r.scene << " / " << r.mode << ": " << r.error << '\n';
+      std::cerr << "shadescan: " << r.scene << " (" << r.capture << ") / " << r.mode << ": "
+                << r.error << '\n';
   }
 }
 
@@ -102,6 +113,10 @@ void add_eval_command(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--size", args->size, "WIDTHxHEIGHT of the scenes")->capture_default_str();
   cmd->add_option("--noise", args->noise, "Gaussian noise on the pictures, sigma in grey levels")
+      ->capture_default_str();
+  cmd->add_option("--capture", args->capture,
+                  "clean (the paper's conditions), kiosk (backdrop paper, lamp off the axis, cast "
+                  "shadow, fall-off, vignetting, noise, JPEG) or both, side by side")
       ->capture_default_str();
   cmd->add_option("--set", args->sets, "a pipeline parameter KEY=VALUE for every run (repeatable)")
       ->expected(1)

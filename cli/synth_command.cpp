@@ -7,6 +7,7 @@
 #include "base/error.hpp"
 #include "base/text.hpp"
 #include "commands.hpp"
+#include "synth/capture.hpp"
 #include "synth/scene.hpp"
 #include "synth/scene_files.hpp"
 
@@ -22,6 +23,7 @@ struct SynthArgs {
   std::string size = "640x480";
   std::string offset = "0,0";
   double noise = 0;
+  std::string capture = "clean";
   bool list = false;
 };
 
@@ -53,8 +55,12 @@ void run(const SynthArgs& args) {
     throw Error(ErrorKind::usage, "synth: --offset '" + args.offset + "' is not DX,DY");
   }
   options.noise_sigma = args.noise;
-
-  const synth::Scene scene = synth::make_scene(args.scene, options);
+  if (args.capture != "clean" && args.capture != "kiosk")
+    throw Error(ErrorKind::usage,
+                "synth: --capture takes clean or kiosk, got '" + args.capture + "'");
+  synth::Scene scene = synth::make_scene(args.scene, options);
+  // The kiosk of the benchmark: `shadescan eval --capture kiosk` scores this very picture.
+  if (args.capture == "kiosk") scene = synth::kiosk_capture(scene, synth::kiosk_for(args.scene));
   synth::write_scene_files(scene, {args.image, args.depth, args.mask});
 }
 
@@ -76,6 +82,10 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--offset", args->offset, "DX,DY: move the object(s) by this many px")
       ->capture_default_str();
   cmd->add_option("--noise", args->noise, "Gaussian noise on the picture, sigma in grey levels")
+      ->capture_default_str();
+  cmd->add_option("--capture", args->capture,
+                  "clean, or kiosk: as a kiosk camera delivers it (paper backdrop, lamp off the "
+                  "axis with its cast shadow, fall-off, vignetting, noise, JPEG), as eval's kiosk")
       ->capture_default_str();
   cmd->add_flag("--list", args->list, "print the scene names and exit");
   cmd->footer(

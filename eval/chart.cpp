@@ -1,5 +1,7 @@
 #include "eval/chart.hpp"
 
+#include <utility>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,7 +27,12 @@ double grid_step(double top) {
 
 cv::Mat bar_chart(const std::vector<EvalRow>& rows) {
   const auto modes = modes_of(rows);
-  const auto scenes = scenes_of(rows);
+  // A group of bars per scene and capture, in first-seen order: clean and kiosk side by side.
+  std::vector<std::pair<std::string, std::string>> scenes;
+  for (const auto& r : rows) {
+    const std::pair<std::string, std::string> key{r.scene, r.capture};
+    if (std::find(scenes.begin(), scenes.end(), key) == scenes.end()) scenes.push_back(key);
+  }
   const int group_w = std::max(20, 24 * static_cast<int>(modes.size()) + 30);
   const int left = 70, right = 190, top = 40, bottom = 70;
   const int plot_w = group_w * std::max<int>(1, static_cast<int>(scenes.size()));
@@ -59,7 +66,7 @@ cv::Mat bar_chart(const std::vector<EvalRow>& rows) {
     for (std::size_t m = 0; m < modes.size(); ++m) {
       const int x = x0 + static_cast<int>(m) * (bar_w + 2);
       const auto it = std::find_if(rows.begin(), rows.end(), [&](const EvalRow& r) {
-        return r.scene == scenes[s] && r.mode == modes[m];
+        return r.scene == scenes[s].first && r.capture == scenes[s].second && r.mode == modes[m];
       });
       if (it == rows.end()) continue;
       if (!std::isfinite(it->agreement.nrmse)) {
@@ -72,9 +79,14 @@ cv::Mat bar_chart(const std::vector<EvalRow>& rows) {
                     cv::FILLED);
     }
     int baseline = 0;
-    const cv::Size text = cv::getTextSize(scenes[s], font, 0.45, 1, &baseline);
-    cv::putText(img, scenes[s], {x0 + (group_w - 30 - text.width) / 2, top + plot_h + 22}, font,
-                0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    const cv::Size text = cv::getTextSize(scenes[s].first, font, 0.45, 1, &baseline);
+    cv::putText(img, scenes[s].first, {x0 + (group_w - 30 - text.width) / 2, top + plot_h + 22},
+                font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    if (scenes[s].second != "clean") {
+      const cv::Size under = cv::getTextSize(scenes[s].second, font, 0.4, 1, &baseline);
+      cv::putText(img, scenes[s].second, {x0 + (group_w - 30 - under.width) / 2, top + plot_h + 40},
+                  font, 0.4, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+    }
   }
   cv::line(img, {left, top + plot_h}, {left + plot_w, top + plot_h}, cv::Scalar(0, 0, 0), 1);
   cv::line(img, {left, top}, {left, top + plot_h}, cv::Scalar(0, 0, 0), 1);

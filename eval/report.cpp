@@ -21,12 +21,25 @@ std::string fixed(double v, int digits) {
 }
 
 const EvalRow* find_row(const std::vector<EvalRow>& rows, const std::string& scene,
-                        const std::string& mode) {
+                        const std::string& mode, const std::string& capture) {
   for (const auto& r : rows) {
-    if (r.scene == scene && r.mode == mode) return &r;
+    if (r.scene == scene && r.mode == mode && r.capture == capture) return &r;
   }
   return nullptr;
 }
+
+std::vector<std::string> captures_of(const std::vector<EvalRow>& rows) {
+  std::vector<std::string> out;
+  for (const auto& r : rows) {
+    if (std::find(out.begin(), out.end(), r.capture) == out.end()) out.push_back(r.capture);
+  }
+  return out;
+}
+
+struct Column {
+  std::string mode;
+  std::string capture;
+};
 
 // CSV fields are quoted when they hold a separator, a quote or a line break (RFC 4180).
 std::string csv_field(const std::string& s) {
@@ -60,10 +73,10 @@ std::vector<std::string> scenes_of(const std::vector<EvalRow>& rows) {
 }
 
 double mean_nrmse(const std::vector<EvalRow>& rows, const std::string& mode,
-                  const std::vector<std::string>& scenes) {
+                  const std::vector<std::string>& scenes, const std::string& capture) {
   double sum = 0;
   for (const auto& s : scenes) {
-    const EvalRow* r = find_row(rows, s, mode);
+    const EvalRow* r = find_row(rows, s, mode, capture);
     if (r == nullptr || !std::isfinite(r->agreement.nrmse)) return std::nan("");
     sum += r->agreement.nrmse;
   }
@@ -73,24 +86,28 @@ double mean_nrmse(const std::vector<EvalRow>& rows, const std::string& mode,
 std::string markdown_table(const std::vector<EvalRow>& rows) {
   const auto modes = modes_of(rows);
   const auto scenes = scenes_of(rows);
+  const auto captures = captures_of(rows);
+  std::vector<Column> columns;
+  for (const auto& m : modes)
+    for (const auto& c : captures) columns.push_back({m, c});
   std::string out = "| scene |";
   std::string rule = "|---|";
-  for (const auto& m : modes) {
-    out += " " + m + " |";
+  for (const auto& col : columns) {
+    out += " " + col.mode + (captures.size() > 1 ? " " + col.capture : std::string()) + " |";
     rule += "---:|";
   }
   out += "\n" + rule + "\n";
   for (const auto& s : scenes) {
     out += "| " + s + " |";
-    for (const auto& m : modes) {
-      const EvalRow* r = find_row(rows, s, m);
+    for (const auto& col : columns) {
+      const EvalRow* r = find_row(rows, s, col.mode, col.capture);
       if (r == nullptr) {
         out += " |";
       } else if (!r->error.empty()) {
         out += " failed |";
       } else {
-        out +=
-            " " + fixed(r->agreement.nrmse, 3) + " (" + fixed(r->agreement.correlation, 3) + ") |";
+        out += " " + fixed(r->agreement.nrmse, 3) + " (" + fixed(r->agreement.correlation, 3) +
+               ")" + (std::isfinite(r->iou) ? " / " + fixed(r->iou, 3) : std::string()) + " |";
       }
     }
     out += "\n";
@@ -101,32 +118,46 @@ std::string markdown_table(const std::vector<EvalRow>& rows) {
   }
   auto mean_row = [&](const std::string& title, const std::vector<std::string>& over) {
     std::string line = "| " + title + " |";
-    for (const auto& m : modes) line += " " + fixed(mean_nrmse(rows, m, over), 3) + " |";
+    for (const auto& col : columns)
+      line += " " + fixed(mean_nrmse(rows, col.mode, over, col.capture), 3) + " |";
     return line + "\n";
   };
-  if (!analytic.empty()) out += mean_row("**mean, analytic scenes**", analytic);
-  out += mean_row("**mean, all scenes**", scenes);
-  out += "| ms per frame (mean) |";
-  for (const auto& m : modes) {
+  // The mean over every run of the column that has a value; failed runs are counted apart.
+  auto mean_of = [&](const Column& col, auto value) {
     double sum = 0;
     int n = 0;
     for (const auto& r : rows) {
-      if (r.mode == m && r.error.empty()) {
-        sum += r.ms;
+      if (r.mode == col.mode && r.capture == col.capture && r.error.empty() &&
+          std::isfinite(value(r))) {
+        sum += value(r);
         ++n;
       }
     }
-    out += " " + (n > 0 ? fixed(sum / n, 1) : std::string("n/a")) + " |";
+    return n > 0 ? sum / n : std::nan("");
+  };
+  if (!analytic.empty()) out += mean_row("**mean, analytic scenes**", analytic);
+  out += mean_row("**mean, all scenes**", scenes);
+  bool any_iou = false;
+  for (const auto& r : rows) any_iou = any_iou || std::isfinite(r.iou);
+  if (any_iou) {
+    out += "| footprint IoU (mean) |";
+    for (const auto& col : columns)
+      out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.iou; }), 3) + " |";
+    out += "\n";
   }
+  out += "| ms per frame (mean) |";
+  for (const auto& col : columns)
+    out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.ms; }), 1) + " |";
   return out + "\n";
 }
 
 std::string csv_table(const std::vector<EvalRow>& rows) {
-  std::string out = "scene,mode,nrmse,correlation,vertices,ms,error\n";
+  std::string out = "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou\n";
   for (const auto& r : rows) {
     out += csv_field(r.scene) + "," + csv_field(r.mode) + "," + fixed(r.agreement.nrmse, 6) + "," +
            fixed(r.agreement.correlation, 6) + "," + std::to_string(r.vertices) + "," +
-           fixed(r.ms, 3) + "," + csv_field(r.error) + "\n";
+           fixed(r.ms, 3) + "," + csv_field(r.error) + "," + csv_field(r.capture) + "," +
+           fixed(r.iou, 6) + "\n";
   }
   return out;
 }

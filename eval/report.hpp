@@ -13,11 +13,13 @@ namespace shadescan::eval {
 // vase); the table gives their mean NRMSE separately.
 const std::vector<std::string>& analytic_scenes();
 
-// Scenes down, modes across, "NRMSE (r)" in each cell; then the mean NRMSE over the analytic
-// scenes, over all scenes, and the mean pipeline time per frame.
+// Scenes down, modes across (each mode once per capture, side by side, when the rows have more
+// than one), "NRMSE (r) / IoU" in each cell (r the correlation, IoU the footprint's; " / IoU"
+// left out when there is none); then the mean NRMSE over the analytic scenes and over all scenes,
+// the mean footprint IoU, and the mean pipeline time per frame.
 std::string markdown_table(const std::vector<EvalRow>& rows);
 
-// scene,mode,nrmse,correlation,vertices,ms,error with a header line.
+// scene,mode,nrmse,correlation,vertices,ms,error,capture,iou with a header line.
 std::string csv_table(const std::vector<EvalRow>& rows);
 
 // Writes through a temporary file renamed into place. Throws Error(io).
@@ -27,8 +29,9 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
 std::vector<std::string> modes_of(const std::vector<EvalRow>& rows);
 std::vector<std::string> scenes_of(const std::vector<EvalRow>& rows);
 
-// The mean NRMSE of a mode over the given scenes; NaN if any is missing or failed.
+// The mean NRMSE of a mode over the given scenes pictured by `capture`; NaN if any is missing or
+// failed.
 double mean_nrmse(const std::vector<EvalRow>& rows, const std::string& mode,
-                  const std::vector<std::string>& scenes);
+                  const std::vector<std::string>& scenes, const std::string& capture = "clean");
 
 }  // namespace shadescan::eval

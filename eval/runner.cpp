@@ -6,7 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.hpp"
+#include "eval/footprint.hpp"
 #include "pipeline/modes.hpp"
+#include "synth/capture.hpp"
 #include "synth/surface.hpp"
 
 namespace shadescan::eval {
@@ -34,6 +36,11 @@ void check_names(const EvalOptions& options) {
       throw Error(ErrorKind::usage, "unknown scene '" + s + "' (known: " + join(known) + ")");
     }
   }
+  if (options.captures.empty()) throw Error(ErrorKind::usage, "no capture to evaluate");
+  for (const auto& c : options.captures) {
+    if (c != "clean" && c != "kiosk")
+      throw Error(ErrorKind::usage, "unknown capture '" + c + "' (known: clean, kiosk)");
+  }
   synth::SceneOptions probe;
   probe.size = options.size;
   probe.noise_sigma = options.noise_sigma;
@@ -54,27 +61,35 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
   scene_options.size = options.size;
   scene_options.noise_sigma = options.noise_sigma;
   for (const auto& name : scenes) {
-    const synth::Scene scene = synth::make_scene(name, scene_options);
-    for (const auto& mode : mode_names) {
-      EvalRow row;
-      row.scene = name;
-      row.mode = mode;
-      Params params = options.params;
-      params.mode = mode;
-      params.max_objects = std::max(1, objects_in(scene.mask));
-      try {
-        const Reconstruction r = reconstruct(scene.image, params);
-        row.agreement = agreement(r.depth, true_depth_at(scene, r));
-        row.vertices = r.depth.size();
-        for (const auto& t : r.timings) row.ms += t.ms;
-        if (options.on_result) options.on_result(scene, mode, r);
-      } catch (const Error& e) {
-        if (e.kind() == ErrorKind::io) throw;  // the caller's disk, not the mode, failed
-        constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-        row.agreement = {kNaN, kNaN, 0};
-        row.error = e.what();
+    const synth::Scene clean = synth::make_scene(name, scene_options);
+    for (const auto& capture : options.captures) {
+      synth::Scene scene =
+          capture == "kiosk" ? synth::kiosk_capture(clean, synth::kiosk_for(name)) : clean;
+      if (capture != "clean")
+        scene.name += "-" + capture;  // e.g. renders/vase-kiosk-value-front.png
+      for (const auto& mode : mode_names) {
+        EvalRow row;
+        row.scene = name;
+        row.mode = mode;
+        row.capture = capture;
+        Params params = options.params;
+        params.mode = mode;
+        params.max_objects = std::max(1, objects_in(scene.mask));
+        try {
+          const Reconstruction r = reconstruct(scene.image, params);
+          row.agreement = agreement(r.depth, true_depth_at(scene, r));
+          row.vertices = r.depth.size();
+          row.iou = footprint_iou(r, scene.mask);
+          for (const auto& t : r.timings) row.ms += t.ms;
+          if (options.on_result) options.on_result(scene, mode, r);
+        } catch (const Error& e) {
+          if (e.kind() == ErrorKind::io) throw;  // the caller's disk, not the mode, failed
+          constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+          row.agreement = {kNaN, kNaN, 0};
+          row.error = e.what();
+        }
+        rows.push_back(std::move(row));
       }
-      rows.push_back(std::move(row));
     }
   }
   return rows;

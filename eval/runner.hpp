@@ -2,6 +2,7 @@
 // The benchmark: every mode on every ground-truth scene, scored against the true depth.
 
 #include <functional>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -19,21 +20,26 @@ struct EvalRow {
   Agreement agreement;  // NaNs when the mode failed
   double ms = 0;        // the pipeline's stage timings summed
   std::size_t vertices = 0;
-  std::string error;  // why the mode failed on this scene; empty when it did not
+  std::string error;              // why the mode failed on this scene; empty when it did not
+  std::string capture = "clean";  // "clean" (the paper's conditions) or "kiosk" (synth/capture.hpp)
+  double iou = std::numeric_limits<double>::quiet_NaN();  // footprint against the true mask
 };
 
 struct EvalOptions {
   std::vector<std::string> scenes;  // empty = synth::scene_names()
   std::vector<std::string> modes;   // empty = every mode
   cv::Size size{640, 480};
-  double noise_sigma = 0;  // Gaussian noise on the pictures, grey levels (the truth stays exact)
-  Params params;           // every run starts from these; mode and max_objects are set per run
+  double noise_sigma = 0;  // Gaussian noise on the clean pictures, grey levels (truth stays exact)
+  // How each scene is pictured: "clean", "kiosk" (synth::kiosk_capture under
+  // synth::kiosk_for(scene)), or both, each a row of its own.
+  std::vector<std::string> captures{"clean"};
+  Params params;  // every run starts from these; mode and max_objects are set per run
   // Called after each successful run, e.g. to save a picture of the model.
   std::function<void(const synth::Scene&, const std::string& mode, const Reconstruction&)>
       on_result;
 };
 
-// Throws Error(usage) naming the first unknown scene or mode; run_eval calls it first.
+// Throws Error(usage) naming the first unknown scene, mode or capture; run_eval calls it first.
 void check_names(const EvalOptions& options);
 
 // Each scene is reconstructed from its picture alone (the contour finds the object, as in a real

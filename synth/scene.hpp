@@ -29,6 +29,7 @@ struct Scene {
   cv::Mat mask;     // CV_8U, 255 = object, 0 = backdrop; equals depth > 0
   cv::Mat albedo;   // CV_32FC3, BGR reflectance in 0..1 (the backdrop's is 1, 1, 1)
   cv::Mat shading;  // CV_32F, n.l = 1 / sqrt(1 + |grad z|^2) in 0..1 (1 on the backdrop)
+  cv::Mat normal;   // CV_32FC3 unit surface normal (x right, y down, z to the camera)
 };
 
 struct SceneOptions {

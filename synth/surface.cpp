@@ -57,6 +57,7 @@ Scene render(std::string name, const SceneOptions& options, const Surface& surfa
   scene.mask = cv::Mat::zeros(size, CV_8U);
   scene.albedo.create(size, CV_32FC3);
   scene.shading = cv::Mat::ones(size, CV_32F);
+  scene.normal.create(size, CV_32FC3);
 
   for (int row = 0; row < size.height; ++row) {
     auto* image = scene.image.ptr<cv::Vec3b>(row);
@@ -64,6 +65,7 @@ Scene render(std::string name, const SceneOptions& options, const Surface& surfa
     auto* mask = scene.mask.ptr<unsigned char>(row);
     auto* albedo = scene.albedo.ptr<cv::Vec3f>(row);
     auto* shading = scene.shading.ptr<float>(row);
+    auto* normal = scene.normal.ptr<cv::Vec3f>(row);
     for (int col = 0; col < size.width; ++col) {
       const cv::Point2d at = cv::Point2d(col, row) - options.offset;
       std::optional<SurfacePoint> point = surface(at);
@@ -75,12 +77,15 @@ Scene render(std::string name, const SceneOptions& options, const Surface& surfa
         depth[col] = static_cast<float>(h.z);
         mask[col] = 255;
         shading[col] = static_cast<float>(n_z);
+        normal[col] = cv::Vec3f(static_cast<float>(-h.dz_dx * n_z),
+                                static_cast<float>(-h.dz_dy * n_z), static_cast<float>(n_z));
         albedo[col] = point->albedo;
         for (int c = 0; c < 3; ++c) {
           image[col][c] = cv::saturate_cast<unsigned char>(255.0 * point->albedo[c] * n_z);
         }
       } else {
         albedo[col] = backdrop_albedo;
+        normal[col] = cv::Vec3f(0, 0, 1);
         for (int c = 0; c < 3; ++c) {
           image[col][c] = cv::saturate_cast<unsigned char>(255.0 * backdrop_albedo[c]);
         }

@@ -27,15 +27,27 @@ TEST(EvalCli, WritesTheTableCsvChartAndRenders) {
   std::string line;
   std::vector<std::string> rows;
   while (std::getline(lines, line)) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 3u) << csv;
-  EXPECT_EQ(rows[0], "scene,mode,nrmse,correlation,vertices,ms,error");
+  // Clean and kiosk side by side, the default: a row per scene, mode and capture.
+  ASSERT_EQ(rows.size(), 5u) << csv;
+  EXPECT_EQ(rows[0], "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou");
   EXPECT_EQ(rows[1].rfind("sphere-plate,value,0.3", 0), 0u) << rows[1];  // ~0.31
   EXPECT_EQ(rows[2].rfind("sphere-plate,paper,0.0", 0), 0u) << rows[2];  // ~0.02
+  EXPECT_NE(rows[1].find(",clean,0.9"), std::string::npos) << rows[1];  // IoU ~0.99
+  EXPECT_EQ(rows[3].rfind("sphere-plate,value,", 0), 0u) << rows[3];
+  EXPECT_NE(rows[3].find(",kiosk,0.9"), std::string::npos) << rows[3];
+  // The paper's Fig. 2 fix does not survive the kiosk's lamp, noise and JPEG (issue 9): paper's
+  // NRMSE goes from ~0.02 to ~0.2.
+  EXPECT_EQ(rows[4].rfind("sphere-plate,paper,0.", 0), 0u) << rows[4];
+  EXPECT_NE(rows[4].rfind("sphere-plate,paper,0.0", 0), 0u) << rows[4];
+  EXPECT_NE(r.out.find("| scene | value clean | value kiosk | paper clean | paper kiosk |"),
+            std::string::npos)
+      << r.out;
 
   EXPECT_EQ(test::read_file(out / "eval.md"), r.out.substr(r.out.find("| scene |")));
   const cv::Mat chart = cv::imread((out / "eval-chart.png").string());
   EXPECT_GT(chart.cols, 200);
-  for (const char* name : {"sphere-plate-value-front.png", "sphere-plate-paper-iso.png"}) {
+  for (const char* name : {"sphere-plate-value-front.png", "sphere-plate-paper-iso.png",
+                           "sphere-plate-kiosk-paper-front.png"}) {
     const cv::Mat picture = cv::imread((out / "renders" / name).string());
     EXPECT_EQ(picture.size(), cv::Size(640, 480)) << name;
   }
@@ -45,12 +57,26 @@ TEST(EvalCli, WritesTheTableCsvChartAndRenders) {
   }
 }
 
+TEST(EvalCli, OneCaptureAloneGivesItsRowsOnly) {
+  TempDir dir;
+  const auto out = dir / "results";
+  const auto r = run_shadescan({"eval", "--scenes", "two-objects", "--modes", "value", "--capture",
+                                "kiosk", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = test::read_file(out / "eval.csv");
+  EXPECT_EQ(csv.find(",clean,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("two-objects,value,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",kiosk,"), std::string::npos) << csv;
+  EXPECT_NE(r.out.find("| scene | value |"), std::string::npos) << r.out;
+}
+
 TEST(EvalCli, UnknownSceneOrModeIsUsageAndWritesNothing) {
   TempDir dir;
   const auto out = dir / "results";
   EXPECT_EQ(run_shadescan({"eval", "--scenes", "teapot", "--out", out.string()}).exit_code, 2);
   EXPECT_EQ(run_shadescan({"eval", "--modes", "magic", "--out", out.string()}).exit_code, 2);
   EXPECT_EQ(run_shadescan({"eval", "--size", "64", "--out", out.string()}).exit_code, 2);
+  EXPECT_EQ(run_shadescan({"eval", "--capture", "studio", "--out", out.string()}).exit_code, 2);
   EXPECT_EQ(run_shadescan({"eval", "--set", "sfs_downsample=0", "--out", out.string()}).exit_code,
             2);
   EXPECT_FALSE(fs::exists(out));
