@@ -34,6 +34,7 @@ struct EvalArgs {
   std::string capture = "both";
   std::vector<std::string> sets;
   bool renders = false;
+  bool pictures = false;
   std::vector<std::string> views{"front", "side"};
 };
 
@@ -81,6 +82,13 @@ void run(const EvalArgs& args) {
     };
   }
 
+  if (args.pictures) {
+    make_dir(out / "pictures");
+    options.on_scene = [&](const synth::Scene& scene) {
+      write_png(out / "pictures" / (scene.name + ".png"), scene.image);
+    };
+  }
+
   const auto rows = eval::run_eval(options);
   const std::string table = eval::markdown_table(rows);
   eval::write_text_file(out / "eval.md", table);
@@ -102,7 +110,7 @@ void add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   auto* cmd = app.add_subcommand(
       "eval", "run every mode on every ground-truth scene and score it against the true depth");
-  const std::string scene_list = join(synth::scene_names());
+  const std::string scene_list = join(eval::default_scenes());
   const std::string mode_list = join(mode_names());
   cmd->add_option("--out", args->out, "directory for eval.md, eval.csv, eval-chart.png, renders/")
       ->capture_default_str();
@@ -122,6 +130,8 @@ void add_eval_command(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--renders", args->renders, "save a picture of every model in DIR/renders/");
+  cmd->add_flag("--pictures", args->pictures,
+                "save every picture the modes are given in DIR/pictures/ (<scene>[-kiosk].png)");
   cmd->add_option("--views", args->views, "views of --renders: front, side, iso (comma-separated)")
       ->delimiter(',')
       ->capture_default_str();

@@ -9,6 +9,7 @@
 
 #include "base/error.hpp"
 #include "base/files.hpp"
+#include "eval/scanned.hpp"
 
 namespace shadescan::eval {
 namespace {
@@ -136,6 +137,13 @@ std::string markdown_table(const std::vector<EvalRow>& rows) {
     return n > 0 ? sum / n : std::nan("");
   };
   if (!analytic.empty()) out += mean_row("**mean, analytic scenes**", analytic);
+  std::vector<std::string> tuning, held_out;
+  for (const auto& s : scenes) {
+    if (const ScannedScene* scanned = find_scanned(s))
+      (scanned->held_out ? held_out : tuning).push_back(s);
+  }
+  if (!tuning.empty()) out += mean_row("**mean, scanned (tuning)**", tuning);
+  if (!held_out.empty()) out += mean_row("**mean, scanned (held out)**", held_out);
   out += mean_row("**mean, all scenes**", scenes);
   bool any_iou = false;
   for (const auto& r : rows) any_iou = any_iou || std::isfinite(r.iou);

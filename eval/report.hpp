@@ -15,7 +15,8 @@ const std::vector<std::string>& analytic_scenes();
 
 // Scenes down, modes across (each mode once per capture, side by side, when the rows have more
 // than one), "NRMSE (r) / IoU" in each cell (r the correlation, IoU the footprint's; " / IoU"
-// left out when there is none); then the mean NRMSE over the analytic scenes and over all scenes,
+// left out when there is none); then the mean NRMSE over the analytic scenes, over the scanned
+// scenes of the tuning set and of the held-out set (eval/scanned.hpp), and over all scenes,
 // the mean footprint IoU, and the mean pipeline time per frame.
 std::string markdown_table(const std::vector<EvalRow>& rows);
 

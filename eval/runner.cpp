@@ -7,6 +7,7 @@
 
 #include "base/error.hpp"
 #include "eval/footprint.hpp"
+#include "eval/scanned.hpp"
 #include "pipeline/modes.hpp"
 #include "synth/capture.hpp"
 #include "synth/surface.hpp"
@@ -19,7 +20,22 @@ int objects_in(const cv::Mat& mask) {
   return cv::connectedComponents(mask, labels, 8) - 1;  // label 0 is the backdrop
 }
 
+// An analytic scene (synth) or a scanned one (eval/scanned.hpp).
+synth::Scene make_any_scene(const std::string& name, const synth::SceneOptions& options) {
+  if (const ScannedScene* scanned = find_scanned(name))
+    return make_scanned_scene(*scanned, options);
+  return synth::make_scene(name, options);
+}
+
 }  // namespace
+
+std::vector<std::string> default_scenes() {
+  std::vector<std::string> out = synth::scene_names();
+  if (mesh_directory()) {
+    for (const auto& s : scanned_scenes()) out.push_back(s.name);
+  }
+  return out;
+}
 
 std::vector<double> true_depth_at(const synth::Scene& scene, const Reconstruction& r) {
   std::vector<double> out;
@@ -32,9 +48,14 @@ void check_names(const EvalOptions& options) {
   for (const auto& m : options.modes) find_mode(m);
   const auto& known = synth::scene_names();
   for (const auto& s : options.scenes) {
-    if (std::find(known.begin(), known.end(), s) == known.end()) {
-      throw Error(ErrorKind::usage, "unknown scene '" + s + "' (known: " + join(known) + ")");
+    if (std::find(known.begin(), known.end(), s) == known.end() && !find_scanned(s)) {
+      std::vector<std::string> all = known;
+      for (const auto& scanned : scanned_scenes()) all.push_back(scanned.name);
+      throw Error(ErrorKind::usage, "unknown scene '" + s + "' (known: " + join(all) + ")");
     }
+    if (find_scanned(s) && !mesh_directory())
+      throw Error(ErrorKind::usage, "scene '" + s + "' needs the scanned meshes: install " +
+                                        "libcgal-demo or set SHADESCAN_MESHES");
   }
   if (options.captures.empty()) throw Error(ErrorKind::usage, "no capture to evaluate");
   for (const auto& c : options.captures) {
@@ -50,7 +71,7 @@ void check_names(const EvalOptions& options) {
 std::vector<EvalRow> run_eval(const EvalOptions& options) {
   check_names(options);
   const std::vector<std::string> scenes =
-      options.scenes.empty() ? synth::scene_names() : options.scenes;
+      options.scenes.empty() ? default_scenes() : options.scenes;
   std::vector<std::string> mode_names = options.modes;
   if (mode_names.empty()) {
     for (const auto& m : modes()) mode_names.push_back(m.name);
@@ -61,12 +82,13 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
   scene_options.size = options.size;
   scene_options.noise_sigma = options.noise_sigma;
   for (const auto& name : scenes) {
-    const synth::Scene clean = synth::make_scene(name, scene_options);
+    const synth::Scene clean = make_any_scene(name, scene_options);
     for (const auto& capture : options.captures) {
       synth::Scene scene =
           capture == "kiosk" ? synth::kiosk_capture(clean, synth::kiosk_for(name)) : clean;
       if (capture != "clean")
         scene.name += "-" + capture;  // e.g. renders/vase-kiosk-value-front.png
+      if (options.on_scene) options.on_scene(scene);
       for (const auto& mode : mode_names) {
         EvalRow row;
         row.scene = name;

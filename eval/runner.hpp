@@ -26,7 +26,7 @@ struct EvalRow {
 };
 
 struct EvalOptions {
-  std::vector<std::string> scenes;  // empty = synth::scene_names()
+  std::vector<std::string> scenes;  // empty = default_scenes()
   std::vector<std::string> modes;   // empty = every mode
   cv::Size size{640, 480};
   double noise_sigma = 0;  // Gaussian noise on the clean pictures, grey levels (truth stays exact)
@@ -34,12 +34,19 @@ struct EvalOptions {
   // synth::kiosk_for(scene)), or both, each a row of its own.
   std::vector<std::string> captures{"clean"};
   Params params;  // every run starts from these; mode and max_objects are set per run
+  // Called with each picture before its modes run, e.g. to save it.
+  std::function<void(const synth::Scene&)> on_scene;
   // Called after each successful run, e.g. to save a picture of the model.
   std::function<void(const synth::Scene&, const std::string& mode, const Reconstruction&)>
       on_result;
 };
 
-// Throws Error(usage) naming the first unknown scene, mode or capture; run_eval calls it first.
+// The analytic scenes (synth::scene_names()), then the scanned ones (eval/scanned.hpp) when
+// their meshes are installed.
+std::vector<std::string> default_scenes();
+
+// Throws Error(usage) naming the first unknown scene, mode or capture, or a scanned scene whose
+// meshes are not installed; run_eval calls it first.
 void check_names(const EvalOptions& options);
 
 // Each scene is reconstructed from its picture alone (the contour finds the object, as in a real

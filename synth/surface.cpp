@@ -20,6 +20,8 @@ namespace {
 // White: brighter than any object's rim, so the silhouette has contrast all the way round.
 const cv::Vec3d backdrop_albedo{1, 1, 1};
 
+}  // namespace
+
 void add_noise(cv::Mat& image, double sigma, std::uint64_t seed) {
   cv::Mat noise(image.size(), CV_32FC3);
   cv::RNG rng(seed);
@@ -29,8 +31,6 @@ void add_noise(cv::Mat& image, double sigma, std::uint64_t seed) {
   noisy += noise;
   noisy.convertTo(image, CV_8UC3);  // rounds and saturates to 0..255
 }
-
-}  // namespace
 
 void check_options(const SceneOptions& options) {
   const cv::Size s = options.size;

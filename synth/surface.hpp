@@ -3,6 +3,7 @@
 // object is there and, if so, its height, slope and albedo. render() turns it into a Scene by
 // the Lambertian law with the light at the camera.
 
+#include <cstdint>
 #include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -37,6 +38,10 @@ using Surface = std::function<std::optional<SurfacePoint>(cv::Point2d)>;
 // Throws Error(usage) for a size outside [min_side, max_side], a negative or non-finite noise
 // or a non-finite offset.
 void check_options(const SceneOptions& options);
+
+// Adds Gaussian noise of `sigma` grey levels to an 8-bit BGR picture (rounded, saturated), the
+// same for one seed.
+void add_noise(cv::Mat& image, double sigma, std::uint64_t seed);
 
 // Samples the surface at every pixel; a point whose height is not positive counts as backdrop.
 // Checks the options first.
