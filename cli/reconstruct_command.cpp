@@ -82,6 +82,10 @@ nlohmann::json summary(const Reconstruction& r, const Params& params,
   j["width"] = r.image_size.width;
   j["height"] = r.image_size.height;
   j["objects"] = r.outline.components.size();
+  j["object_list"] = nlohmann::json::array();
+  for (const ObjectSummary& o : summarise_objects(r.outline))
+    j["object_list"].push_back(
+        {{"area_px", o.area}, {"bbox", {o.bounds.x, o.bounds.y, o.bounds.width, o.bounds.height}}});
   j["vertices"] = r.mesh.points.size();
   j["faces"] = r.mesh.faces.size();
   j["delta"] = r.delta;
@@ -106,9 +110,18 @@ void run(const ReconstructArgs& args) {
   format_of(args.output);  // refuse an unknown extension before the work
   const cv::Mat image = load_image(args.image, params.max_pixels);
   const cv::Mat mask = args.mask.empty() ? cv::Mat() : load_mask(args.mask, params.max_pixels);
+  // A picture of the empty backdrop that cannot be read is a usage error, as a bad --set value.
+  cv::Mat background;
+  if (!params.background.empty()) {
+    try {
+      background = load_image(params.background, params.max_pixels);
+    } catch (const Error& e) {
+      throw Error(ErrorKind::usage, std::string("parameter 'background': ") + e.what());
+    }
+  }
 
   const auto start = std::chrono::steady_clock::now();
-  const Reconstruction r = reconstruct(image, params, mask);
+  const Reconstruction r = reconstruct(image, params, mask, background);
   const Model model = build_model(r);
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -129,8 +142,7 @@ void run(const ReconstructArgs& args) {
 void add_reconstruct_command(CLI::App& app) {
   auto args = std::make_shared<ReconstructArgs>();
   auto* cmd = app.add_subcommand("reconstruct", "build a 3D model from one image");
-  cmd->add_option("IMAGE", args->image, "input image (png, jpeg, bmp, pnm, tiff, webp)")
-      ->required();
+  cmd->add_option("IMAGE", args->image, "input image (PNG, JPEG, WebP)")->required();
   cmd->add_option("-o,--output", args->output,
                   "model to write; the extension picks the format: .om .ply .obj .stl")
       ->required();

@@ -4,4 +4,4 @@ shadescan_library(shadescan_config
   HEADERS config.hpp
   SOURCES config.cpp
   PUBLIC shadescan_capture shadescan_pipeline shadescan_base
-  PRIVATE shadescan_models tomlplusplus::tomlplusplus)
+  PRIVATE shadescan_models shadescan_images tomlplusplus::tomlplusplus)

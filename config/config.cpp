@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "base/error.hpp"
+#include "io/image_decode.hpp"
 #include "io/model_files.hpp"
 #include "pipeline/modes.hpp"
 
@@ -205,6 +206,33 @@ void read_pipeline(const Reader& r, const toml::table& t, Params& params, int& w
   }
 }
 
+// pipeline.background is read at start, so that a missing, damaged or mis-sized picture of the
+// backdrop stops the daemon with the file and key, not every frame later. A relative path is
+// taken from the configuration file's folder.
+void read_background(const Reader& r, const toml::node* node, std::string_view origin,
+                     Config& config) {
+  std::filesystem::path path = config.pipeline.background;
+  if (path.is_relative()) path = std::filesystem::path(origin).parent_path() / path;
+  try {
+    config.background = load_image(path, config.pipeline.max_pixels);
+  } catch (const Error& e) {
+    r.fail(node, "pipeline.background", e.what());
+  }
+  int width = 0, height = 0;
+  if (config.source.kind == SourceKind::v4l2) {
+    width = config.source.v4l2.width;
+    height = config.source.v4l2.height;
+  } else if (config.source.kind == SourceKind::libcamera) {
+    width = config.source.libcamera.width;
+    height = config.source.libcamera.height;
+  }
+  if (width > 0 && (config.background.cols != width || config.background.rows != height))
+    r.fail(node, "pipeline.background",
+           path.string() + " is " + std::to_string(config.background.cols) + "x" +
+               std::to_string(config.background.rows) + ", the camera's frames " +
+               std::to_string(width) + "x" + std::to_string(height));
+}
+
 void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
   const std::string p = "output.";
   r.only(t, p, {"spool", "formats", "keep"});
@@ -263,6 +291,10 @@ Config parse_config(std::string_view text, std::string_view origin) {
   if (const toml::table* t = r.table(root, "pipeline"))
     read_pipeline(r, *t, config.pipeline, config.workers);
   if (const toml::table* t = r.table(root, "output")) read_output(r, *t, config.output);
+  if (!config.pipeline.background.empty()) {
+    const toml::table* t = r.table(root, "pipeline");
+    read_background(r, t ? t->get("background") : nullptr, origin, config);
+  }
   return config;
 }
 

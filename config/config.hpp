@@ -2,6 +2,7 @@
 // The daemon's configuration: one TOML file turned into validated structs.
 
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +48,8 @@ struct Config {
   // is about running the pipeline, but not a Param: it changes no result.
   int workers = 0;
   OutputConfig output;
+  // pipeline.background read at start (BGR); empty when the key is not set.
+  cv::Mat background;
 };
 
 inline constexpr const char* default_config_path = "/etc/shadescan/shadescan.toml";

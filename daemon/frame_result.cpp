@@ -4,7 +4,8 @@
 
 namespace shadescan {
 
-FrameResult process_frame(const Frame& frame, const Params& params, const std::string& id) {
+FrameResult process_frame(const Frame& frame, const Params& params, const std::string& id,
+                          const cv::Mat& background) {
   FrameResult result;
   result.id = id;
   result.input = frame.origin;
@@ -21,7 +22,7 @@ FrameResult process_frame(const Frame& frame, const Params& params, const std::s
     return result;
   }
   try {
-    const Reconstruction r = reconstruct(frame.bgr, params);
+    const Reconstruction r = reconstruct(frame.bgr, params, {}, background);
     const auto start = std::chrono::steady_clock::now();
     auto model = std::make_unique<Model>(build_model(r));
     result.vertices = r.mesh.points.size();
@@ -32,6 +33,7 @@ FrameResult process_frame(const Frame& frame, const Params& params, const std::s
                                                  std::chrono::steady_clock::now() - start)
                                                  .count()});
     result.warnings = r.warnings;
+    result.objects = summarise_objects(r.outline);
     result.model = std::move(model);
   } catch (const Error& e) {
     fail(e.kind(), e.what());

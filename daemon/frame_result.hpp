@@ -30,6 +30,7 @@ struct FrameResult {
   double delta = 0;                  // the cutting algorithm's delta, Eq. (2)
   std::vector<StageTiming> timings;  // per stage, then build_model
   std::vector<std::string> warnings;
+  std::vector<ObjectSummary> objects;  // each its own connected mesh, largest first
 
   std::optional<ErrorKind> error_kind;  // set exactly when the frame failed
   std::string error;
@@ -39,6 +40,7 @@ struct FrameResult {
 
 // One frame through the pipeline: a model, or a failure. Never throws for a bad frame: an input
 // the pipeline refuses is an outcome, not a reason to stop the daemon.
-FrameResult process_frame(const Frame& frame, const Params& params, const std::string& id);
+FrameResult process_frame(const Frame& frame, const Params& params, const std::string& id,
+                          const cv::Mat& background = {});
 
 }  // namespace shadescan

@@ -148,6 +148,7 @@ class Loop {
     job.order = order;
     job.id = frame_id(frame);
     job.params = d_.config.pipeline;
+    job.background = d_.config.background;
     // Failures of a quarantining source go to failed/, on this thread; everything else is
     // staged for out/ by the worker.
     job.spool = d_.spool.get();

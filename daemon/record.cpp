@@ -7,6 +7,10 @@ namespace shadescan {
 nlohmann::json record_json(const FrameResult& r) {
   nlohmann::json timings = nlohmann::json::object();
   for (const StageTiming& t : r.timings) timings[t.stage] = t.ms;
+  nlohmann::json objects = nlohmann::json::array();
+  for (const ObjectSummary& o : r.objects)
+    objects.push_back(
+        {{"area_px", o.area}, {"bbox", {o.bounds.x, o.bounds.y, o.bounds.width, o.bounds.height}}});
   nlohmann::json record = {
       {"id", r.id},
       {"input", r.input},
@@ -17,6 +21,7 @@ nlohmann::json record_json(const FrameResult& r) {
       {"vertices", r.vertices},
       {"faces", r.faces},
       {"delta", r.delta},
+      {"objects", std::move(objects)},
       {"timings_ms", std::move(timings)},
       {"warnings", r.warnings},
       {"ok", r.ok()},

@@ -33,7 +33,7 @@ void WorkerPool::work(const std::shared_ptr<Shared>& shared) {
     Finished finished;
     finished.order = job.order;
     decode_frame(job.frame);
-    finished.result = process_frame(job.frame, job.params, job.id);
+    finished.result = process_frame(job.frame, job.params, job.id, job.background);
     if (job.spool) {
       try {
         finished.staged = job.spool->stage(finished.result, job.formats, job.frame.bgr);

@@ -25,7 +25,8 @@ namespace shadescan {
 struct Job {
   std::uint64_t order = 0;  // capture order, which is publish order
   Frame frame;              // decoded by the worker when it comes encoded
-  Params params;  // as configured when the frame was taken: a reload applies to later frames
+  Params params;       // as configured when the frame was taken: a reload applies to later frames
+  cv::Mat background;  // params.background's picture, shared read-only; empty when not set
   std::string id;
   // When set, the worker also stages the result's files for publishing in out/ (the spool
   // outlives every job: a reload that replaces it waits until none is in flight).

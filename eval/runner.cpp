@@ -96,7 +96,10 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
         row.capture = capture;
         Params params = options.params;
         params.mode = mode;
-        params.max_objects = std::max(1, objects_in(scene.mask));
+        // The canny outline keeps the largest few: told how many there are, as the paper's
+        // one-object setting would be set by hand. The backdrop outline finds them itself.
+        if (params.max_objects == Params::auto_objects && resolve_params(params).outline == "canny")
+          params.max_objects = std::max(1, objects_in(scene.mask));
         try {
           const Reconstruction r = reconstruct(scene.image, params);
           row.agreement = agreement(r.depth, true_depth_at(scene, r));

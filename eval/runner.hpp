@@ -33,7 +33,7 @@ struct EvalOptions {
   // How each scene is pictured: "clean", "kiosk" (synth::kiosk_capture under
   // synth::kiosk_for(scene)), or both, each a row of its own.
   std::vector<std::string> captures{"clean"};
-  Params params;  // every run starts from these; mode and max_objects are set per run
+  Params params;  // every run starts from these; mode (and max_objects, see run_eval) per run
   // Called with each picture before its modes run, e.g. to save it.
   std::function<void(const synth::Scene&)> on_scene;
   // Called after each successful run, e.g. to save a picture of the model.
@@ -50,10 +50,11 @@ std::vector<std::string> default_scenes();
 void check_names(const EvalOptions& options);
 
 // Each scene is reconstructed from its picture alone (the contour finds the object, as in a real
-// frame), with max_objects = the number of objects in its true mask; the depth of each vertex is
-// compared with the true depth at the pixel it was sampled at. Throws Error(usage) for an unknown
-// scene or mode before any work; a mode failing on a scene (no object found, ...) is a row with
-// its error, not an exception.
+// frame), with max_objects = the number of objects in its true mask for the canny outline when
+// params.max_objects is auto (the backdrop outline finds them all itself); the depth of each vertex
+// is compared with the true depth at the pixel it was sampled at. Throws Error(usage) for an
+// unknown scene or mode before any work; a mode failing on a scene (no object found, ...) is a row
+// with its error, not an exception.
 std::vector<EvalRow> run_eval(const EvalOptions& options);
 
 // The true depth at each vertex's pixel.

@@ -94,24 +94,29 @@ const std::vector<Mode>& modes() {
       {"paper",
        "Sintunata & Aoki 2015: HSV V, flat-region search, cutting, median smoothing",
        IntensityKind::value,
+       "canny",
        {kIntensity, kFlatRegions, kCutting, kMedianSmooth}},
       {"value",
        "HSV V as depth, nothing else (the paper's Fig. 5)",
        IntensityKind::value,
+       "canny",
        {kIntensity}},
       {"gray",
        "RGB grey as depth, nothing else (Eq. 1 on the grey image)",
        IntensityKind::gray,
+       "canny",
        {kIntensity}},
       {"tsai-shah",
        "Tsai & Shah 1994: linear approximation of the reflectance, light at the camera, one "
        "albedo (sfs_iterations)",
        IntensityKind::value,
+       "canny",
        {kIntensity, kTsaiShah}},
       {"color-sfs",
        "paints by chromaticity, shading = V / paint albedo, eikonal |grad z| = sqrt(1/S^2 - 1) "
        "by fast marching from the silhouette (depth in px)",
        IntensityKind::value,
+       "backdrop",
        {kIntensity, kColorSfs}},
   };
   return all;
@@ -121,6 +126,16 @@ std::vector<std::string> mode_names() {
   std::vector<std::string> names;
   for (const auto& m : modes()) names.push_back(m.name);
   return names;
+}
+
+Params resolve_params(const Params& params) {
+  const Mode& mode = find_mode(params.mode);
+  Params p = params;
+  if (p.intensity == "auto")
+    p.intensity = mode.intensity == IntensityKind::value ? "value" : "gray";
+  if (p.outline == "auto") p.outline = mode.outline;
+  if (p.max_objects == Params::auto_objects) p.max_objects = p.outline == "backdrop" ? 0 : 1;
+  return p;
 }
 
 const Mode& find_mode(std::string_view name) {

@@ -25,11 +25,15 @@ struct Mode {
   std::string name;
   std::string summary;
   IntensityKind intensity;  // used unless params.intensity names one
+  const char* outline;      // "canny" or "backdrop", used unless params.outline names one
   std::vector<Stage> stages;
 };
 
 const std::vector<Mode>& modes();
 std::vector<std::string> mode_names();
 const Mode& find_mode(std::string_view name);  // throws Error(usage) listing the known modes
+
+// params with every "auto" resolved for its mode: intensity, outline, max_objects.
+Params resolve_params(const Params& params);
 
 }  // namespace shadescan

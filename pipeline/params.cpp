@@ -99,11 +99,33 @@ const std::vector<Field>& fields() {
                    p.mode = std::string(v);
                  },
                  [](const Params& p) { return p.mode; }});
+    choice("outline",
+           "auto (the mode's) | canny (the paper's edges) | backdrop (what differs from the "
+           "backdrop in colour: shadows are not object)",
+           &Params::outline, {"auto", "canny", "backdrop"});
     real("canny_low", "Canny lower hysteresis threshold", &Params::canny_low, 0, 10000);
     real("canny_high", "Canny upper hysteresis threshold", &Params::canny_high, 0, 10000);
     integer("dilate_iterations", "3x3 dilations closing gaps in the edges",
             &Params::dilate_iterations, 0, 50);
-    integer("max_objects", "objects kept, largest first", &Params::max_objects, 1, 1000);
+    f.push_back({{"max_objects",
+                  "objects kept, largest first: a number, 0 = all, or auto (1 with the canny "
+                  "outline, all with backdrop)"},
+                 [](Params& p, std::string_view v) {
+                   p.max_objects = v == "auto"
+                                       ? Params::auto_objects
+                                       : static_cast<int>(parse_integer("max_objects", v, 0, 1000));
+                 },
+                 [](const Params& p) {
+                   return p.max_objects == Params::auto_objects ? std::string("auto")
+                                                                : std::to_string(p.max_objects);
+                 }});
+    real("min_object_area", "backdrop outline: least object, as a fraction of the frame",
+         &Params::min_object_area, 0, 1);
+    f.push_back({{"background",
+                  "backdrop outline: a picture of the empty backdrop (PNG, JPEG, WebP), the "
+                  "frame's size; empty = measured from the frame's border"},
+                 [](Params& p, std::string_view v) { p.background = std::string(v); },
+                 [](const Params& p) { return p.background; }});
     real("dp_epsilon", "Douglas-Peucker tolerance of the outline, px", &Params::dp_epsilon, 0.1,
          100);
     integer("grid_step", "spacing of interior vertices, px", &Params::grid_step, 2, 1000);

@@ -12,11 +12,20 @@ namespace shadescan {
 struct Params {
   std::string mode = "paper";  // a name from modes.hpp
 
-  // Contour (Section IV-A).
+  // Contour (Section IV-A). outline: "auto" (the mode's), "canny" (the paper's: edges, closed,
+  // filled) or "backdrop" (pipeline/backdrop/: what differs from the backdrop in colour).
+  std::string outline = "auto";
   double canny_low = 50;
   double canny_high = 150;
   int dilate_iterations = 2;  // 3x3 dilations closing gaps of up to 4 px in the Canny edges
-  int max_objects = 1;        // the paper reconstructs one object; more is our extension
+  // Objects kept, largest first; 0 = all. auto_objects: 1 with the canny outline (the paper
+  // reconstructs one object), all with the backdrop outline.
+  static constexpr int auto_objects = -1;
+  int max_objects = auto_objects;
+  double min_object_area = 0.005;  // backdrop outline: least object, a fraction of the frame
+  // A picture of the empty backdrop for the backdrop outline; "" = measure it from the frame's
+  // border. Read by the caller (the pipeline reads no files) and passed to reconstruct().
+  std::string background;
 
   // Vertices (Section IV-B).
   double dp_epsilon = 2.0;  // Douglas-Peucker tolerance, px

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.hpp"
+#include "pipeline/backdrop/backdrop_outline.hpp"
 #include "pipeline/modes.hpp"
 #include "pipeline/paper/vertices.hpp"
 
@@ -47,24 +48,37 @@ cv::Mat as_bgr8(const cv::Mat& image) {
 
 }  // namespace
 
-Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv::Mat& mask) {
+Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv::Mat& mask,
+                           const cv::Mat& background) {
   const Mode& mode = find_mode(params.mode);
-  Params effective = params;
-  if (effective.intensity == "auto") {
-    effective.intensity = mode.intensity == IntensityKind::value ? "value" : "gray";
-  }
+  const Params effective = resolve_params(params);
   const cv::Mat bgr = as_bgr8(input);
+  const auto size_text = [](const cv::Mat& m) {
+    return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+  };
   if (!mask.empty() && mask.size() != bgr.size()) {
-    throw Error(ErrorKind::usage, "the mask is " + std::to_string(mask.cols) + "x" +
-                                      std::to_string(mask.rows) + " but the image is " +
-                                      std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+    throw Error(ErrorKind::usage,
+                "the mask is " + size_text(mask) + " but the image is " + size_text(bgr));
+  }
+  if (!background.empty() && background.size() != bgr.size()) {
+    throw Error(ErrorKind::usage, "the background is " + size_text(background) +
+                                      " but the image is " + size_text(bgr));
   }
 
   Reconstruction r;
   r.image_size = bgr.size();
   StageClock clock(r.timings);
 
-  r.outline = mask.empty() ? find_outline(bgr, effective) : outline_from_mask(mask, effective);
+  if (!mask.empty()) {
+    r.outline = outline_from_mask(mask, effective);
+  } else if (effective.outline == "backdrop" && bgr.cols >= 16 && bgr.rows >= 16) {
+    const BackdropModel backdrop = background.empty()
+                                       ? backdrop_from_border(bgr)
+                                       : backdrop_from_reference(as_bgr8(background), bgr);
+    r.outline = outline_from_mask(backdrop_mask(bgr, backdrop, effective), effective);
+  } else {
+    r.outline = find_outline(bgr, effective);
+  }
   clock.lap("contour");
   if (r.outline.components.empty()) {
     throw Error(ErrorKind::no_object, mask.empty()

@@ -32,8 +32,11 @@ struct Reconstruction {
 };
 
 // Runs contour (or the given mask), vertices, mesh, then the stages of params.mode.
-// Throws Error(usage) for an unknown mode or bad parameters, Error(bad_input) for an image that is
-// not 8-bit 1/3/4-channel or is empty, Error(no_object) when no object is found.
-Reconstruction reconstruct(const cv::Mat& bgr, const Params& params, const cv::Mat& mask = {});
+// `background`, a picture of the empty backdrop (params.background, read by the caller), is the
+// backdrop outline's reference when given. Throws Error(usage) for an unknown mode, bad
+// parameters or a mask or background of another size than the image, Error(bad_input) for an
+// image that is not 8-bit 1/3/4-channel or is empty, Error(no_object) when no object is found.
+Reconstruction reconstruct(const cv::Mat& bgr, const Params& params, const cv::Mat& mask = {},
+                           const cv::Mat& background = {});
 
 }  // namespace shadescan

@@ -28,10 +28,12 @@ Outline components_of(const cv::Mat& binary, const Params& params) {
             [](const Component& a, const Component& b) { return a.area > b.area; });
 
   // A single-pixel-wide sliver has zero contour area; it cannot carry a triangle.
+  // max_objects unresolved (auto) is the paper's one object; 0 keeps every one.
+  const int limit = params.max_objects == Params::auto_objects ? 1 : params.max_objects;
   Outline out;
   const double min_area = all.empty() ? 0 : std::max(1.0, 0.01 * all.front().area);
   for (auto& c : all) {
-    if (static_cast<int>(out.components.size()) >= params.max_objects) break;
+    if (limit > 0 && static_cast<int>(out.components.size()) >= limit) break;
     if (c.area < min_area || c.outer.size() < 3) break;
     out.components.push_back(std::move(c));
   }
@@ -71,6 +73,12 @@ Outline find_outline(const cv::Mat& bgr, const Params& params) {
   cv::erode(filled, filled, kernel, cv::Point(-1, -1), params.dilate_iterations + 1,
             cv::BORDER_CONSTANT, cv::Scalar(0));
   return components_of(filled, params);
+}
+
+std::vector<ObjectSummary> summarise_objects(const Outline& outline) {
+  std::vector<ObjectSummary> out;
+  for (const auto& c : outline.components) out.push_back({c.area, cv::boundingRect(c.outer)});
+  return out;
 }
 
 Outline outline_from_mask(const cv::Mat& mask, const Params& params) {

@@ -18,8 +18,15 @@ struct Component {
 
 struct Outline {
   cv::Mat mask;                       // CV_8U, 255 = object (the kept components only)
-  std::vector<Component> components;  // largest first, at most params.max_objects
+  std::vector<Component> components;  // largest first, at most params.max_objects (0: all)
 };
+
+// What the record and --json list of each object: its area and its bounding box in the frame.
+struct ObjectSummary {
+  double area = 0;  // px, holes excluded
+  cv::Rect bounds;
+};
+std::vector<ObjectSummary> summarise_objects(const Outline& outline);
 
 // Canny(canny_low, canny_high) on the grey image, dilate_iterations 3x3 dilations to close gaps,
 // external contours filled; then eroded by as much as it was dilated plus the edge pixel, so that
@@ -27,6 +34,7 @@ struct Outline {
 Outline find_outline(const cv::Mat& bgr, const Params& params);
 
 // A user-given mask (non-zero = object) replaces find_outline; holes in it are kept.
+// Also the backdrop outline's last step (pipeline/backdrop/). params.max_objects resolved (>= 0).
 Outline outline_from_mask(const cv::Mat& mask, const Params& params);
 
 }  // namespace shadescan

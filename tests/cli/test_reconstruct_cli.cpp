@@ -135,6 +135,37 @@ TEST_F(ReconstructCli, UsageErrorsExitTwo) {
   expect_fails_with(2, {"frobnicate"});
 }
 
+// A picture of the empty backdrop that is missing, not an image or of another size than the
+// frame is a usage error naming it (issue 9).
+TEST_F(ReconstructCli, BadBackgroundExitsTwo) {
+  const auto out = (dir_ / "m.om").string();
+  const std::vector<std::string> base = {"reconstruct", image_.string(), "-o",   out,
+                                         "--mode",      "color-sfs",     "--set"};
+  auto with = [&](const std::string& set) {
+    auto a = base;
+    a.push_back(set);
+    return a;
+  };
+  expect_fails_with(2, with("background=" + (dir_ / "none.png").string()));
+  expect_fails_with(2, with("background=" + input("bg.png", "not a picture").string()));
+  const auto small = dir_ / "small.png";
+  ASSERT_TRUE(cv::imwrite(small.string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(255))));
+  inputs_.insert("small.png");
+  const auto r = run_shadescan(with("background=" + small.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("background is 64x48"), std::string::npos) << r.err;
+  // The right size: accepted, and the objects are listed with their areas.
+  const auto good = dir_ / "good.png";
+  ASSERT_TRUE(cv::imwrite(good.string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(255))));
+  inputs_.insert("good.png");
+  auto args = with("background=" + good.string());
+  args.push_back("--json");
+  const auto ok = run_shadescan(args);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("\"object_list\""), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("\"area_px\""), std::string::npos) << ok.out;
+}
+
 TEST_F(ReconstructCli, BadInputsExitThree) {
   const auto out = (dir_ / "m.om").string();
   std::vector<unsigned char> png;

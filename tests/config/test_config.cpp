@@ -2,7 +2,9 @@
 // struct, and every bad key or value is refused with the key's name (and line).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "base/error.hpp"
@@ -49,6 +51,37 @@ TEST(Config, DocumentedDefaultFileListsEveryPipelineKeyWithItsDefault) {
     EXPECT_NE(text.find("\n" + p.key + " = "), std::string::npos) << p.key << " is not documented";
   const Config c = parse_config(text, "uncommented.toml");
   EXPECT_EQ(describe(c.pipeline), describe(Params{}));
+}
+
+// pipeline.background is read at start: a missing file, or one of another size than the
+// camera's frames, stops the daemon naming the file, line and key (issue 9).
+TEST(Config, BackgroundIsReadAtStartAndRefusedNamingTheKey) {
+  const std::string dir = ::testing::TempDir();
+  const std::string good = dir + "/shadescan-bg-640x480.png";
+  ASSERT_TRUE(cv::imwrite(good, cv::Mat(480, 640, CV_8UC3, cv::Scalar(200, 210, 220))));
+  const Config c = parse_config("[pipeline]\nbackground = \"" + good + "\"\n", "k.toml");
+  ASSERT_EQ(c.background.size(), cv::Size(640, 480));
+  EXPECT_EQ(c.background.at<cv::Vec3b>(0, 0), cv::Vec3b(200, 210, 220));
+  const auto refused = [](const std::string& text) {
+    try {
+      parse_config(text, "k.toml");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::config);
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted: " << text;
+    return std::string();
+  };
+  const std::string missing = refused("[pipeline]\nbackground = \"/nonexistent/bg.png\"\n");
+  EXPECT_NE(missing.find("k.toml:2: pipeline.background"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("/nonexistent/bg.png"), std::string::npos) << missing;
+  const std::string sized = refused(
+      "[source]\nkind = \"v4l2\"\nwidth = 1280\nheight = 720\n"
+      "[pipeline]\nbackground = \"" +
+      good + "\"\n");
+  EXPECT_NE(sized.find("pipeline.background"), std::string::npos) << sized;
+  EXPECT_NE(sized.find("640x480, the camera's frames 1280x720"), std::string::npos) << sized;
+  std::remove(good.c_str());
 }
 
 TEST(Config, KeysLandInTheirStructs) {

@@ -54,6 +54,22 @@ TEST(ProcessFrame, GoodFrameGivesAModelAndAFullRecord) {
   EXPECT_EQ(record["faces"].get<std::size_t>(), r.model->n_faces());
   EXPECT_TRUE(record["timings_ms"].contains("build_model"));
   EXPECT_GT(record["timings_ms"].size(), 2u);
+  // The objects, each with its area and bounding box (one disc here).
+  ASSERT_EQ(record["objects"].size(), 1u) << record.dump();
+  EXPECT_GT(record["objects"][0]["area_px"].get<double>(), 100);
+  ASSERT_EQ(record["objects"][0]["bbox"].size(), 4u);
+}
+
+// A background of another size than the frame fails that frame, with its record.
+TEST(ProcessFrame, BackgroundOfAnotherSizeFailsTheFrameNotTheDaemon) {
+  Frame f;
+  f.bgr = test::disc_image(2);
+  Params p;
+  p.outline = "backdrop";
+  const FrameResult r = process_frame(f, p, "bg", cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(9)));
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.error_kind, ErrorKind::usage);
+  EXPECT_NE(r.error.find("background is 10x10"), std::string::npos) << r.error;
 }
 
 TEST(ProcessFrame, FailuresAreRecordsNotExceptions) {

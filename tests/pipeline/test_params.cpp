@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "base/error.hpp"
+#include "pipeline/modes.hpp"
 #include "pipeline/params.hpp"
 
 namespace shadescan {
@@ -49,6 +50,26 @@ TEST(Params, RejectionsNameTheKey) {
   expect_usage_error_naming("median_radius", "nan");
   expect_usage_error_naming("intensity", "rgb");
   expect_usage_error_naming("kmeans_k", "");
+}
+
+TEST(Params, OutlineAndObjectCountResolvePerMode) {
+  Params p;
+  EXPECT_EQ(p.max_objects, Params::auto_objects);
+  EXPECT_EQ(resolve_params(p).outline, "canny");  // the paper's own
+  EXPECT_EQ(resolve_params(p).max_objects, 1);
+  p.mode = "color-sfs";
+  EXPECT_EQ(resolve_params(p).outline, "backdrop");
+  EXPECT_EQ(resolve_params(p).max_objects, 0);  // every object
+  set_param(p, "outline", "canny");
+  EXPECT_EQ(resolve_params(p).max_objects, 1);
+  set_param(p, "max_objects", "0");
+  EXPECT_EQ(resolve_params(p).max_objects, 0);
+  set_param(p, "max_objects", "auto");
+  EXPECT_EQ(p.max_objects, Params::auto_objects);
+  EXPECT_EQ(describe(p)[5], (std::pair<std::string, std::string>{"max_objects", "auto"}));
+  expect_usage_error_naming("outline", "sobel");
+  expect_usage_error_naming("max_objects", "-1");
+  expect_usage_error_naming("min_object_area", "1.5");
 }
 
 TEST(Params, EveryKeyRoundTripsThroughDescribe) {

@@ -1,0 +1,138 @@
+#include "pipeline/backdrop/backdrop_outline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace shadescan {
+namespace {
+
+// Least chromaticity distance that makes a pixel object, however clean the backdrop measured:
+// a backdrop is never one colour to better than this.
+constexpr float chroma_floor = 0.010f;
+// Brighter than the backdrop by this share (plus noise): a white object on grey paper.
+constexpr float brighter = 0.10f;
+// Darker than this share of the backdrop: deeper than a shadow with any ambient light.
+constexpr float darkest_shadow = 0.12f;
+// Darker than this share of the backdrop and of its colour: a shadow, or an object's rim turned
+// away from the light, whose colour is too dark to tell. Such pixels join an object they touch.
+constexpr float uncertain_below = 0.9f;
+// A single pixel's chromaticity spreads about this much more than the 3x3 mean's.
+constexpr float edge_spread = 2.0f;
+
+}  // namespace
+
+namespace {
+
+// One pixel against the backdrop at its place: 255 object, 128 darker but of the backdrop's
+// colour, 0 backdrop. `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border
+// was measured on).
+unsigned char classify(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
+                       const BackdropModel& backdrop, float spread) {
+  const float noise = std::max(1.0f, backdrop.noise);
+  const float sum = float(p[0]) + p[1] + p[2];
+  const float brightness = sum / 3;
+  const float ratio = brightness / expected;
+  bool object = ratio < darkest_shadow || brightness > expected * (1 + brighter) + 3 * noise;
+  if (!object && sum > 0) {
+    const float db = p[0] / sum - ref[0], dg = p[1] / sum - ref[1];
+    // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
+    // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it.
+    const float dimming = std::max(1.0f, 3 * expected / std::max(sum, 1.0f));
+    const float tolerance = spread * std::max(chroma_floor, 4 * backdrop.chroma_noise) * dimming;
+    object = db * db + dg * dg > tolerance * tolerance;
+  }
+  return object ? 255 : ratio < uncertain_below ? 128 : 0;
+}
+
+cv::Vec2f reference_at(const BackdropModel& backdrop, int row, int col) {
+  return backdrop.chroma_map.empty() ? backdrop.chroma
+                                     : backdrop.chroma_map.at<cv::Vec2f>(row, col);
+}
+
+}  // namespace
+
+cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop) {
+  CV_Assert(bgr.type() == CV_8UC3 && backdrop.brightness.size() == bgr.size());
+  // A 3x3 mean first: sensor noise and JPEG blocks would otherwise decide single pixels.
+  cv::Mat smooth;
+  cv::blur(bgr, smooth, {3, 3});
+  cv::Mat out(bgr.size(), CV_8U);
+  for (int row = 0; row < bgr.rows; ++row) {
+    const auto* p = smooth.ptr<cv::Vec3b>(row);
+    const auto* expected = backdrop.brightness.ptr<float>(row);
+    auto* o = out.ptr<unsigned char>(row);
+    for (int col = 0; col < bgr.cols; ++col)
+      o[col] = classify(p[col], expected[col], reference_at(backdrop, row, col), backdrop, 1);
+  }
+  return out;
+}
+
+cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params) {
+  const cv::Mat pixels = object_pixels(bgr, backdrop);
+  cv::Mat mask = pixels == 255;
+  const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k3);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, k5);
+
+  const double frame = static_cast<double>(bgr.total());
+  const double min_area = std::max(16.0, params.min_object_area * frame);
+  // Holes: backdrop components not connected to the frame's border. A small one is filled (a
+  // highlight, a speck of the paper's colour), and so is one mostly darker than the backdrop:
+  // a patch of the backdrop's colour painted on the object, shaded by its slope. A hole the
+  // object has (a handle's) shows the lit backdrop through it and is kept.
+  cv::Mat backdrop_labels, stats, centroids;
+  cv::Mat inverse = 255 - mask;
+  const int n = cv::connectedComponentsWithStats(inverse, backdrop_labels, stats, centroids, 4);
+  std::vector<int> darker(static_cast<std::size_t>(n), 0);
+  for (int row = 0; row < mask.rows; ++row) {
+    const int* l = backdrop_labels.ptr<int>(row);
+    const auto* p = pixels.ptr<unsigned char>(row);
+    for (int col = 0; col < mask.cols; ++col)
+      if (p[col] == 128) ++darker[static_cast<std::size_t>(l[col])];
+  }
+  std::vector<char> fill(static_cast<std::size_t>(n), 0);
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const bool touches = x == 0 || y == 0 || x + w == bgr.cols || y + h == bgr.rows;
+    fill[i] = !touches && (area < 0.1 * min_area || 2 * darker[i] > area);
+  }
+  for (int row = 0; row < mask.rows; ++row) {
+    const int* l = backdrop_labels.ptr<int>(row);
+    auto* m = mask.ptr<unsigned char>(row);
+    for (int col = 0; col < mask.cols; ++col)
+      if (fill[l[col]]) m[col] = 255;
+  }
+  // The 3x3 mean (and a JPEG's half-resolution colour) carries an object's colour a pixel out
+  // onto the backdrop: the mask's edge pixels must be object on their own as well.
+  cv::Mat inner;
+  cv::erode(mask, inner, k3);
+  for (int row = 0; row < mask.rows; ++row) {
+    const auto* p = bgr.ptr<cv::Vec3b>(row);
+    const auto* expected = backdrop.brightness.ptr<float>(row);
+    const auto* in = inner.ptr<unsigned char>(row);
+    auto* m = mask.ptr<unsigned char>(row);
+    for (int col = 0; col < mask.cols; ++col) {
+      if (!m[col] || in[col]) continue;
+      if (classify(p[col], expected[col], reference_at(backdrop, row, col), backdrop,
+                   edge_spread) != 255)
+        m[col] = 0;
+    }
+  }
+  // Objects: components of at least min_area.
+  cv::Mat labels;
+  const int m = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
+  std::vector<char> keep(static_cast<std::size_t>(m), 0);
+  for (int i = 1; i < m; ++i) keep[i] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_area;
+  for (int row = 0; row < mask.rows; ++row) {
+    const int* l = labels.ptr<int>(row);
+    auto* o = mask.ptr<unsigned char>(row);
+    for (int col = 0; col < mask.cols; ++col) o[col] = keep[l[col]] ? 255 : 0;
+  }
+  return mask;
+}
+
+}  // namespace shadescan

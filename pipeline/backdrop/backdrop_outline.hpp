@@ -1,0 +1,27 @@
+#pragma once
+// Stage 1 on a real backdrop (outline = "backdrop", not the paper's): the object is what differs
+// from the backdrop in colour, not in brightness alone. A cast shadow, the lamp's fall-off and
+// vignetting darken the backdrop but keep its chromaticity, so none of them is taken for object;
+// several objects, objects with holes and objects touching the frame's edge are each kept.
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/backdrop/backdrop_model.hpp"
+#include "pipeline/params.hpp"
+
+namespace shadescan {
+
+// 255 where a pixel is object: its chromaticity is away from the backdrop's by more than the
+// paper's texture and the noise explain, or it is clearly brighter than the backdrop there (a
+// white object on grey paper), or darker than any shadow (a black object); 128 where it is
+// darker than the backdrop but of its colour (a shadow, or an object's dark rim); 0 for
+// backdrop. CV_8U, bgr's size.
+cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop);
+
+// object_pixels cleaned: specks opened away, small gaps closed, holes filled that are smaller
+// than a tenth of min_object_area or mostly darker than the backdrop (a highlight, a patch of
+// the backdrop's colour painted on the object), and components smaller than min_object_area of
+// the frame dropped. A hole showing the lit backdrop is kept.
+cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params);
+
+}  // namespace shadescan

@@ -1,0 +1,166 @@
+// The backdrop outline on kiosk pictures (synth/capture.hpp): a cast shadow is not object,
+// every object is found, holes and objects at the frame's edge are kept, white and black
+// objects on grey paper are found, and a reference frame of the empty backdrop serves as well
+// as the border.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "base/error.hpp"
+#include "pipeline/backdrop/backdrop_outline.hpp"
+#include "pipeline/paper/outline.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "synth/capture.hpp"
+#include "synth/scene.hpp"
+
+namespace shadescan {
+namespace {
+
+double iou(const cv::Mat& a, const cv::Mat& b) {
+  return double(cv::countNonZero(a & b)) / cv::countNonZero(a | b);
+}
+
+// A kiosk with a long shadow: lamp 25 deg off the axis, from the right.
+synth::Scene shadowed(const std::string& name) {
+  synth::KioskCapture k;
+  k.lamp_tilt_deg = 25;
+  k.lamp_azimuth_deg = 0;
+  k.paper = synth::paper_colour("light-grey");
+  return synth::kiosk_capture(synth::make_scene(name), k);
+}
+
+Params backdrop_params() {
+  Params p;
+  p.outline = "backdrop";
+  return p;
+}
+
+TEST(BackdropOutline, TheCastShadowIsNotObject) {
+  const synth::Scene s = shadowed("two-objects");
+  const cv::Mat shadow = synth::cast_shadow(s.depth, 25, 0) & ~s.mask;
+  ASSERT_GT(cv::countNonZero(shadow), 1000);  // the scene has a shadow worth the name
+  const cv::Mat mask = backdrop_mask(s.image, backdrop_from_border(s.image), backdrop_params());
+  EXPECT_GT(iou(mask, s.mask), 0.95);
+  // Of the shadow's pixels a rim's width from the objects, almost none are taken.
+  cv::Mat near;
+  cv::dilate(s.mask, near, cv::Mat(), cv::Point(-1, -1), 3);
+  const cv::Mat far_shadow = shadow & ~near;
+  EXPECT_LT(cv::countNonZero(mask & far_shadow), 0.01 * cv::countNonZero(far_shadow));
+  // The paper's outline, for comparison, closes around some of it.
+  const Outline canny = find_outline(s.image, Params{});
+  EXPECT_GT(iou(mask, s.mask), iou(canny.mask, s.mask));
+}
+
+TEST(BackdropOutline, EveryObjectIsItsOwnComponent) {
+  const synth::Scene s = shadowed("two-objects");
+  Params p;
+  p.mode = "color-sfs";  // whose outline is backdrop, with every object kept
+  const Reconstruction r = reconstruct(s.image, p);
+  ASSERT_EQ(r.outline.components.size(), 2u);
+  const auto objects = summarise_objects(r.outline);
+  EXPECT_GT(objects[0].area, objects[1].area);
+  EXPECT_GT(objects[1].area, 0.05 * s.image.total());
+  // Left object (x < 320) and right object apart.
+  EXPECT_NE(objects[0].bounds.x < 320, objects[1].bounds.x < 320);
+}
+
+// Grey paper with a fall-off, and on it: a white disc, a black square, a red ring (its hole
+// shows the paper) and a green block cut by the frame's right edge.
+cv::Mat paper_with_objects(cv::Mat* truth) {
+  cv::Mat img(480, 640, CV_8UC3);
+  for (int row = 0; row < 480; ++row)
+    for (int col = 0; col < 640; ++col) {
+      const double g = 190 - 40.0 *
+                                 ((col - 200.0) * (col - 200.0) + (row - 150.0) * (row - 150.0)) /
+                                 (640.0 * 640.0);
+      img.at<cv::Vec3b>(row, col) = cv::Vec3b::all(cv::saturate_cast<unsigned char>(g));
+    }
+  *truth = cv::Mat::zeros(480, 640, CV_8U);
+  const auto put = [&](auto draw) {
+    draw(img, true);
+    draw(*truth, false);
+  };
+  put([](cv::Mat& m, bool colour) {
+    cv::circle(m, {140, 140}, 60, colour ? cv::Scalar(250, 250, 250) : cv::Scalar(255), cv::FILLED);
+  });
+  put([](cv::Mat& m, bool colour) {
+    cv::rectangle(m, cv::Rect(330, 80, 90, 90), colour ? cv::Scalar(20, 20, 20) : cv::Scalar(255),
+                  cv::FILLED);
+  });
+  put([](cv::Mat& m, bool colour) {
+    cv::circle(m, {200, 340}, 80, colour ? cv::Scalar(40, 40, 200) : cv::Scalar(255), 40);
+  });
+  put([](cv::Mat& m, bool colour) {
+    cv::rectangle(m, cv::Rect(560, 300, 80, 100),
+                  colour ? cv::Scalar(40, 180, 40) : cv::Scalar(255), cv::FILLED);
+  });
+  return img;
+}
+
+TEST(BackdropOutline, WhiteBlackHoledAndEdgeObjectsAreKept) {
+  cv::Mat truth;
+  const cv::Mat img = paper_with_objects(&truth);
+  const cv::Mat mask = backdrop_mask(img, backdrop_from_border(img), backdrop_params());
+  EXPECT_GT(iou(mask, truth), 0.97);
+  EXPECT_EQ(mask.at<unsigned char>(340, 200), 0);    // the ring's hole is backdrop
+  EXPECT_EQ(mask.at<unsigned char>(350, 639), 255);  // the block at the right edge is object
+  Params p = backdrop_params();
+  p.max_objects = 0;
+  const Outline o = outline_from_mask(mask, p);
+  EXPECT_EQ(o.components.size(), 4u);
+  std::size_t holes = 0;
+  for (const auto& c : o.components) holes += c.holes.size();
+  EXPECT_EQ(holes, 1u);
+}
+
+TEST(BackdropOutline, AReferenceFrameOfTheEmptyBackdropServesAsTheBorderDoes) {
+  synth::KioskCapture k;
+  k.lamp_tilt_deg = 20;
+  const synth::Scene clean = synth::make_scene("patches");
+  const synth::Scene s = synth::kiosk_capture(clean, k);
+  // The same kiosk with nothing on the backdrop, another seed's noise.
+  synth::Scene empty = clean;
+  empty.depth = cv::Mat::zeros(clean.depth.size(), CV_32F);
+  empty.mask = cv::Mat::zeros(clean.mask.size(), CV_8U);
+  empty.normal = cv::Mat(clean.depth.size(), CV_32FC3, cv::Scalar(0, 0, 1));
+  k.seed += 7;
+  const cv::Mat reference = synth::kiosk_capture(empty, k).image;
+  const cv::Mat from_reference =
+      backdrop_mask(s.image, backdrop_from_reference(reference, s.image), backdrop_params());
+  EXPECT_GT(iou(from_reference, s.mask), 0.95);
+  EXPECT_NO_THROW(reconstruct(s.image, backdrop_params(), {}, reference));
+  try {
+    reconstruct(s.image, backdrop_params(), {}, cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(200)));
+    ADD_FAILURE() << "a background of another size was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::usage);
+    EXPECT_NE(std::string(e.what()).find("background is 320x240"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BackdropOutline, ABareBackdropHasNoObject) {
+  synth::Scene empty = synth::make_scene("vase");
+  empty.depth.setTo(0);
+  empty.mask.setTo(0);
+  empty.normal.setTo(cv::Scalar(0, 0, 1));
+  const cv::Mat frame = synth::kiosk_capture(empty, synth::kiosk_for("vase")).image;
+  try {
+    reconstruct(frame, backdrop_params());
+    ADD_FAILURE() << "an object was found on the bare backdrop";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::no_object) << e.what();
+  }
+}
+
+// Half the border in shadow: the fitted brightness at the centre stays the lit paper's.
+TEST(BackdropModel, AShadowAcrossTheBorderDoesNotPullTheFitDown) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar::all(200));
+  img(cv::Rect(0, 240, 640, 240)).setTo(cv::Scalar::all(90));   // a shadow over the lower half
+  img(cv::Rect(0, 240, 320, 240)).setTo(cv::Scalar::all(200));  // but not its left quarter
+  const BackdropModel m = backdrop_from_border(img);
+  EXPECT_NEAR(m.brightness.at<float>(100, 320), 200, 10);
+  EXPECT_NEAR(m.chroma[0], 1 / 3.0, 1e-3);
+}
+
+}  // namespace
+}  // namespace shadescan
