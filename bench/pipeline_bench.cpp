@@ -9,6 +9,7 @@
 
 #include "base/frame_memory.hpp"
 #include "io/model.hpp"
+#include "pipeline/backdrop/backdrop_outline.hpp"
 #include "pipeline/paper/cutting.hpp"
 #include "pipeline/paper/flat_regions.hpp"
 #include "pipeline/paper/median_smooth.hpp"
@@ -19,6 +20,7 @@
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/eikonal.hpp"
 #include "pipeline/sfs/materials.hpp"
+#include "synth/capture.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan {
@@ -50,6 +52,24 @@ Params value_params() {
 void BM_Contour(benchmark::State& state) {
   const auto& s = scene(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(find_outline(s.image, Params{}));
+}
+
+// The backdrop outline on the kiosk camera's picture of the scene (border fit, classification,
+// clean-up, components).
+void BM_BackdropContour(benchmark::State& state) {
+  const int height = static_cast<int>(state.range(0));
+  static const cv::Mat vga =
+      synth::kiosk_capture(scene(480), synth::kiosk_for("lettered-dome")).image;
+  static const cv::Mat hd =
+      synth::kiosk_capture(scene(1080), synth::kiosk_for("lettered-dome")).image;
+  const cv::Mat& image = height == 480 ? vga : hd;
+  Params p;
+  p.outline = "backdrop";
+  p.max_objects = 0;
+  for (auto _ : state) {
+    const BackdropModel model = backdrop_from_border(image);
+    benchmark::DoNotOptimize(outline_from_mask(backdrop_mask(image, model, p), p));
+  }
 }
 
 void BM_Vertices(benchmark::State& state) {
@@ -202,6 +222,7 @@ double least(const std::vector<double>& v) { return *std::min_element(v.begin(),
       ->Repetitions(5)                \
       ->ComputeStatistics("min", least)
 BENCHMARK(BM_Contour) SIZES;
+BENCHMARK(BM_BackdropContour) SIZES;
 BENCHMARK(BM_Vertices) SIZES;
 BENCHMARK(BM_Mesh) SIZES;
 BENCHMARK(BM_Intensity) SIZES;

@@ -32,3 +32,5 @@ shadescan_command(eval SOURCES eval_command.cpp
 shadescan_command(render SOURCES render_command.cpp
   LIBS shadescan_render shadescan_models shadescan_images)
 shadescan_command(devices SOURCES devices_command.cpp LIBS shadescan_camera)
+shadescan_command(grab SOURCES grab_command.cpp
+  LIBS shadescan_config shadescan_camera shadescan_capture shadescan_images)

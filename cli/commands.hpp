@@ -11,5 +11,6 @@ void add_synth_command(CLI::App& app);
 void add_devices_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_grab_command(CLI::App& app);
 
 }  // namespace shadescan::cli

@@ -22,6 +22,7 @@ constexpr Command commands[] = {
     {"eval", "run every mode on every ground-truth scene and score it against the true depth"},
     {"render", "draw a model as a picture (orthographic, z-buffered, vertex colours)"},
     {"devices", "list V4L2 capture devices (formats, sizes) and libcamera cameras"},
+    {"grab", "save one frame of the configured source (or a V4L2 device) as a PNG"},
 };
 
 using CommandMain = int (*)(int, char**);

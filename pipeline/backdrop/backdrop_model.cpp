@@ -21,9 +21,23 @@ int band_of(cv::Size size) {
   return std::max(4, static_cast<int>(0.03 * std::min(size.width, size.height)));
 }
 
-// Every other pixel of the border band, each with the stretch of the border it lies on: the
-// sides are cut into bins_per_side stretches each, clockwise from the top left.
-std::vector<Sample> border_samples(const cv::Mat& bgr) {
+// The 3x3 mean at (row, col), the frame's edge repeated: what object_pixels classifies.
+cv::Vec3f mean3(const cv::Mat& bgr, int row, int col) {
+  cv::Vec3f sum(0, 0, 0);
+  for (int dy = -1; dy <= 1; ++dy) {
+    const auto* p = bgr.ptr<cv::Vec3b>(std::clamp(row + dy, 0, bgr.rows - 1));
+    for (int dx = -1; dx <= 1; ++dx) {
+      const cv::Vec3b& q = p[std::clamp(col + dx, 0, bgr.cols - 1)];
+      sum += cv::Vec3f(q[0], q[1], q[2]);
+    }
+  }
+  return sum / 9.0f;
+}
+
+// Every other pixel of the border band (its 3x3 mean, or the pixel itself when `smooth` is
+// false), each with the stretch of the border it lies on: the sides are cut into bins_per_side
+// stretches each, clockwise from the top left.
+std::vector<Sample> border_samples(const cv::Mat& bgr, bool smooth) {
   const int band = band_of(bgr.size());
   const int w = bgr.cols, h = bgr.rows;
   const float sx = 2.0f / std::max(1, w - 1), sy = 2.0f / std::max(1, h - 1);
@@ -33,7 +47,9 @@ std::vector<Sample> border_samples(const cv::Mat& bgr) {
     const bool edge_row = row < band || row >= h - band;
     for (int col = 0; col < w; col += (edge_row ? 2 : 1)) {
       if (!edge_row && col >= band && col < w - band) col = w - band;
-      const float s = float(p[col][0]) + p[col][1] + p[col][2];
+      const cv::Vec3f c =
+          smooth ? mean3(bgr, row, col) : cv::Vec3f(p[col][0], p[col][1], p[col][2]);
+      const float s = c[0] + c[1] + c[2];
       int bin = 0;
       if (row < band) {
         bin = col * bins_per_side / w;
@@ -44,9 +60,8 @@ std::vector<Sample> border_samples(const cv::Mat& bgr) {
       } else {
         bin = 3 * bins_per_side + (h - 1 - row) * bins_per_side / h;
       }
-      out.push_back(
-          {col * sx - 1, row * sy - 1, s / 3,
-           s > 0 ? cv::Vec2f(p[col][0] / s, p[col][1] / s) : cv::Vec2f(1 / 3.0f, 1 / 3.0f), bin});
+      out.push_back({col * sx - 1, row * sy - 1, s / 3,
+                     s > 0 ? cv::Vec2f(c[0] / s, c[1] / s) : cv::Vec2f(1 / 3.0f, 1 / 3.0f), bin});
     }
   }
   return out;
@@ -86,9 +101,7 @@ struct Bin {
 BackdropModel backdrop_from_border(const cv::Mat& bgr) {
   CV_Assert(bgr.type() == CV_8UC3 && bgr.cols >= 16 && bgr.rows >= 16);
   // Measured on the 3x3 mean object_pixels classifies, so that the spreads are those it sees.
-  cv::Mat smooth;
-  cv::blur(bgr, smooth, {3, 3});
-  const std::vector<Sample> samples = border_samples(smooth);
+  const std::vector<Sample> samples = border_samples(bgr, true);
   std::vector<Bin> bins(4 * bins_per_side);
   {
     std::vector<std::vector<float>> value(bins.size()), cb(bins.size()), cg(bins.size());
@@ -188,7 +201,7 @@ BackdropModel backdrop_from_reference(const cv::Mat& reference, const cv::Mat& f
   const cv::Scalar mean_chroma = cv::mean(m.chroma_map);
   m.chroma = {float(mean_chroma[0]), float(mean_chroma[1])};
   // Exposure may have moved since the reference: the border's median ratio rescales it.
-  const std::vector<Sample> now = border_samples(frame);
+  const std::vector<Sample> now = border_samples(frame, false);
   std::vector<float> ratio;
   const float sx = 2.0f / std::max(1, frame.cols - 1), sy = 2.0f / std::max(1, frame.rows - 1);
   for (const Sample& s : now) {

@@ -26,23 +26,22 @@ namespace {
 
 // One pixel against the backdrop at its place: 255 object, 128 darker but of the backdrop's
 // colour, 0 backdrop. `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border
-// was measured on).
+// was measured on). Written without divisions, on the sum S = B + G + R: the chromaticity test
+// |(B, G) / S - ref| > tolerance is |(B, G) - ref S| > tolerance S.
 unsigned char classify(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
                        const BackdropModel& backdrop, float spread) {
   const float noise = std::max(1.0f, backdrop.noise);
   const float sum = float(p[0]) + p[1] + p[2];
-  const float brightness = sum / 3;
-  const float ratio = brightness / expected;
-  bool object = ratio < darkest_shadow || brightness > expected * (1 + brighter) + 3 * noise;
-  if (!object && sum > 0) {
-    const float db = p[0] / sum - ref[0], dg = p[1] / sum - ref[1];
-    // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
-    // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it.
-    const float dimming = std::max(1.0f, 3 * expected / std::max(sum, 1.0f));
-    const float tolerance = spread * std::max(chroma_floor, 4 * backdrop.chroma_noise) * dimming;
-    object = db * db + dg * dg > tolerance * tolerance;
-  }
-  return object ? 255 : ratio < uncertain_below ? 128 : 0;
+  const float lit = 3 * expected;  // the backdrop's sum here
+  if (sum < darkest_shadow * lit || sum > lit * (1 + brighter) + 9 * noise) return 255;
+  // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
+  // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
+  // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
+  const float scaled =
+      spread * std::max(chroma_floor, 4 * backdrop.chroma_noise) * std::max(sum, lit);
+  const float db = p[0] - ref[0] * sum, dg = p[1] - ref[1] * sum;
+  if (db * db + dg * dg > scaled * scaled) return 255;
+  return sum < uncertain_below * lit ? 128 : 0;
 }
 
 cv::Vec2f reference_at(const BackdropModel& backdrop, int row, int col) {
@@ -78,33 +77,24 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
 
   const double frame = static_cast<double>(bgr.total());
   const double min_area = std::max(16.0, params.min_object_area * frame);
-  // Holes: backdrop components not connected to the frame's border. A small one is filled (a
-  // highlight, a speck of the paper's colour), and so is one mostly darker than the backdrop:
-  // a patch of the backdrop's colour painted on the object, shaded by its slope. A hole the
-  // object has (a handle's) shows the lit backdrop through it and is kept.
-  cv::Mat backdrop_labels, stats, centroids;
-  cv::Mat inverse = 255 - mask;
-  const int n = cv::connectedComponentsWithStats(inverse, backdrop_labels, stats, centroids, 4);
-  std::vector<int> darker(static_cast<std::size_t>(n), 0);
-  for (int row = 0; row < mask.rows; ++row) {
-    const int* l = backdrop_labels.ptr<int>(row);
-    const auto* p = pixels.ptr<unsigned char>(row);
-    for (int col = 0; col < mask.cols; ++col)
-      if (p[col] == 128) ++darker[static_cast<std::size_t>(l[col])];
-  }
-  std::vector<char> fill(static_cast<std::size_t>(n), 0);
-  for (int i = 1; i < n; ++i) {
-    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    const bool touches = x == 0 || y == 0 || x + w == bgr.cols || y + h == bgr.rows;
-    fill[i] = !touches && (area < 0.1 * min_area || 2 * darker[i] > area);
-  }
-  for (int row = 0; row < mask.rows; ++row) {
-    const int* l = backdrop_labels.ptr<int>(row);
-    auto* m = mask.ptr<unsigned char>(row);
-    for (int col = 0; col < mask.cols; ++col)
-      if (fill[l[col]]) m[col] = 255;
+  // Holes: a small one is filled (a highlight, a speck of the paper's colour), and so is one
+  // mostly darker than the backdrop: a patch of the backdrop's colour painted on the object,
+  // shaded by its slope. A hole the object has (a handle's) shows the lit backdrop and is kept.
+  {
+    std::vector<std::vector<cv::Point>> contours;
+    std::vector<cv::Vec4i> hierarchy;
+    cv::findContours(mask.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+    for (std::size_t i = 0; i < contours.size(); ++i) {
+      if (hierarchy[i][3] < 0) continue;  // an outer boundary
+      const cv::Rect box = cv::boundingRect(contours[i]);
+      cv::Mat hole = cv::Mat::zeros(box.size(), CV_8U);
+      cv::drawContours(hole, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED, cv::LINE_8,
+                       cv::noArray(), 0, -box.tl());
+      hole &= ~mask(box);  // the backdrop pixels inside it
+      const int area = cv::countNonZero(hole);
+      const int darker = cv::countNonZero(hole & (pixels(box) == 128));
+      if (area < 0.1 * min_area || 2 * darker > area) mask(box) |= hole;
+    }
   }
   // The 3x3 mean (and a JPEG's half-resolution colour) carries an object's colour a pixel out
   // onto the backdrop: the mask's edge pixels must be object on their own as well.
@@ -122,15 +112,19 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
         m[col] = 0;
     }
   }
-  // Objects: components of at least min_area.
-  cv::Mat labels;
-  const int m = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
-  std::vector<char> keep(static_cast<std::size_t>(m), 0);
-  for (int i = 1; i < m; ++i) keep[i] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_area;
-  for (int row = 0; row < mask.rows; ++row) {
-    const int* l = labels.ptr<int>(row);
-    auto* o = mask.ptr<unsigned char>(row);
-    for (int col = 0; col < mask.cols; ++col) o[col] = keep[l[col]] ? 255 : 0;
+  // Objects: components of at least min_area (outer area less holes).
+  {
+    std::vector<std::vector<cv::Point>> contours;
+    std::vector<cv::Vec4i> hierarchy;
+    cv::findContours(mask.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+    for (std::size_t i = 0; i < contours.size(); ++i) {
+      if (hierarchy[i][3] >= 0) continue;
+      double area = cv::contourArea(contours[i]);
+      for (int h = hierarchy[i][2]; h >= 0; h = hierarchy[h][0])
+        area -= cv::contourArea(contours[h]);
+      if (area < min_area)
+        cv::drawContours(mask, contours, static_cast<int>(i), cv::Scalar(0), cv::FILLED);
+    }
   }
   return mask;
 }
