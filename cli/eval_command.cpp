@@ -1,5 +1,6 @@
 // shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--capture clean|kiosk|both]
 //                [--set K=V]... [--renders]
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "eval/chart.hpp"
 #include "eval/report.hpp"
 #include "eval/runner.hpp"
+#include "eval/scanned.hpp"
 #include "io/model.hpp"
 #include "io/png_file.hpp"
 #include "pipeline/modes.hpp"
@@ -110,7 +112,15 @@ void add_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   auto* cmd = app.add_subcommand(
       "eval", "run every mode on every ground-truth scene and score it against the true depth");
-  const std::string scene_list = join(eval::default_scenes());
+  // Not default_scenes(): that reads the meshes' package, which --help has no need of.
+  const std::string scene_list =
+      join(synth::scene_names()) + ", and with libcgal-demo <mesh>-0..2 for " + [] {
+        std::vector<std::string> meshes;
+        for (const auto& s : eval::scanned_scenes())
+          if (std::find(meshes.begin(), meshes.end(), s.mesh) == meshes.end())
+            meshes.push_back(s.mesh);
+        return join(meshes);
+      }();
   const std::string mode_list = join(mode_names());
   cmd->add_option("--out", args->out, "directory for eval.md, eval.csv, eval-chart.png, renders/")
       ->capture_default_str();

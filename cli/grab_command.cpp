@@ -31,7 +31,8 @@ std::unique_ptr<Source> open_source(const GrabArgs& args, bool& camera) {
     camera = true;
     return make_v4l2_source(v4l2);
   }
-  const Config config = load_config(args.config.empty() ? default_config_path : args.config);
+  // Without pipeline.background: grab is how a missing or stale one is made anew.
+  const Config config = load_config(args.config.empty() ? default_config_path : args.config, false);
   const SourceConfig& s = config.source;
   camera = s.kind == SourceKind::v4l2 || s.kind == SourceKind::libcamera;
   switch (s.kind) {

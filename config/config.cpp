@@ -271,7 +271,7 @@ const char* to_string(SourceKind kind) noexcept {
   return "unknown";
 }
 
-Config parse_config(std::string_view text, std::string_view origin) {
+Config parse_config(std::string_view text, std::string_view origin, bool background) {
   const Reader r{std::string(origin)};
   toml::table root;
   try {
@@ -291,14 +291,14 @@ Config parse_config(std::string_view text, std::string_view origin) {
   if (const toml::table* t = r.table(root, "pipeline"))
     read_pipeline(r, *t, config.pipeline, config.workers);
   if (const toml::table* t = r.table(root, "output")) read_output(r, *t, config.output);
-  if (!config.pipeline.background.empty()) {
+  if (background && !config.pipeline.background.empty()) {
     const toml::table* t = r.table(root, "pipeline");
     read_background(r, t ? t->get("background") : nullptr, origin, config);
   }
   return config;
 }
 
-Config load_config(const std::filesystem::path& file) {
+Config load_config(const std::filesystem::path& file, bool background) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     throw Error(ErrorKind::config,
@@ -306,7 +306,7 @@ Config load_config(const std::filesystem::path& file) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_config(text.str(), file.string());
+  return parse_config(text.str(), file.string(), background);
 }
 
 std::filesystem::path inbox_path(const Config& config) {

@@ -56,10 +56,12 @@ inline constexpr const char* default_config_path = "/etc/shadescan/shadescan.tom
 
 // Throws Error(config) whose message starts with the file name (and line, when known) and names
 // the offending key: "shadescan.toml:4: source.fps: must be a number >= 0".
-Config load_config(const std::filesystem::path& file);
+// `background` false leaves pipeline.background unread (`shadescan grab`, which makes that picture,
+// must work when it is missing or stale).
+Config load_config(const std::filesystem::path& file, bool background = true);
 
 // As load_config, on text; `origin` names it in messages.
-Config parse_config(std::string_view text, std::string_view origin);
+Config parse_config(std::string_view text, std::string_view origin, bool background = true);
 
 // The watch inbox after defaulting: source.inbox, or <spool>/inbox when it is not set.
 std::filesystem::path inbox_path(const Config& config);

@@ -6,6 +6,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -89,7 +90,12 @@ const ScannedScene* find_scanned(const std::string& name) {
 }
 
 std::optional<fs::path> mesh_directory() {
-  if (const char* dir = std::getenv("SHADESCAN_MESHES"); dir && *dir) return fs::path(dir);
+  if (const char* dir = std::getenv("SHADESCAN_MESHES"); dir && *dir) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw Error(ErrorKind::usage, std::string("SHADESCAN_MESHES=") + dir + " is not a directory");
+    return fs::path(dir);
+  }
   static std::mutex lock;
   static std::unique_ptr<TempDirectory> extracted;
   const std::scoped_lock guard(lock);
@@ -109,6 +115,8 @@ synth::TriangleMesh load_off(const fs::path& path) {
   synth::TriangleMesh out;
   for (const auto v : mesh.vertices()) {
     const auto& p = mesh.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw Error(ErrorKind::bad_input, "the mesh " + path.string() + " has a point not finite");
     out.points.emplace_back(p[0], p[1], p[2]);
   }
   for (const auto f : mesh.faces()) {

@@ -31,8 +31,8 @@ inline constexpr const char* cgal_data_tarball = "/usr/share/doc/libcgal-demo/da
 
 // The directory the meshes are read from: $SHADESCAN_MESHES when set (a directory holding the
 // .off files), else the meshes of cgal_data_tarball, extracted once per process into a temporary
-// directory (removed at exit). nullopt when neither is there. Throws Error(io) when the tarball
-// is there but cannot be extracted.
+// directory (removed at exit). nullopt when neither is there. Throws Error(usage) when
+// $SHADESCAN_MESHES is not a directory, Error(io) when the tarball cannot be extracted.
 std::optional<std::filesystem::path> mesh_directory();
 
 // An .off mesh, read by OpenMesh; polygons are split into fans. Throws Error(bad_input).

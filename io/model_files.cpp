@@ -286,7 +286,7 @@ Model requested_model() {
   }
 }
 
-// The first megabyte of a file (all of a .ply header, however many comments it has).
+// The first megabyte of a file: a .ply header, comments and all, longer than that is refused.
 std::string file_head(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string head(std::size_t{1} << 20, '\0');

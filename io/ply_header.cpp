@@ -83,7 +83,7 @@ void check_ply_header(std::string_view file, std::uint64_t file_bytes) {
       break;
     }
     if (key == "format") {
-      if (format_seen || line_no != 2) refuse("format not on the second line" + at);
+      if (format_seen || !elements.empty()) refuse("format not before every element" + at);
       format_seen = true;
       if (w.size() != 3 || w[2] != "1.0") refuse("a format other than 1.0" + at);
       if (w[1] == "binary_little_endian" || w[1] == "binary_big_endian") {
@@ -92,6 +92,9 @@ void check_ply_header(std::string_view file, std::uint64_t file_bytes) {
         refuse("an unknown format" + at);
       }
     } else if (key == "element") {
+      if (!format_seen) refuse("an element before the format line" + at);
+      if (!elements.empty() && elements.back().min_bytes == 0)
+        refuse("an element without properties" + at);
       if (w.size() != 3) refuse("an element line not of 3 words" + at);
       Element e;
       const auto [p, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
@@ -114,6 +117,8 @@ void check_ply_header(std::string_view file, std::uint64_t file_bytes) {
     }
   }
   if (!format_seen) refuse("no format line");
+  // An element of no properties would let any count through the size check below.
+  if (!elements.empty() && elements.back().min_bytes == 0) refuse("an element without properties");
   const std::uint64_t data = file_bytes > pos ? file_bytes - pos : 0;
   // Each term is below 2^31 * 2^23 (a 1 MiB header has fewer than 2^20 properties) and the sum
   // stops growing once it passes `data`: no overflow.

@@ -14,8 +14,9 @@ namespace shadescan {
 // first megabyte) does not start with a well-formed header: `ply`, `format <ascii |
 // binary_little_endian | binary_big_endian> 1.0`, `element <name> <count>` each followed by its
 // `property <type> <name>` or `property list <type> <type> <name>` lines, `comment` and
-// `obj_info` lines anywhere, and `end_header`; or when its elements need more bytes than the
-// file has (`file_bytes`, the file's size).
+// `obj_info` lines anywhere after `ply`, and `end_header`; or when an element has no property, or
+// its elements need more bytes than the file has (`file_bytes`, the file's size). A header
+// longer than `file` (1 MiB in read_model) is refused as having no end.
 void check_ply_header(std::string_view file, std::uint64_t file_bytes);
 
 }  // namespace shadescan

@@ -95,7 +95,7 @@ KioskCapture kiosk_for(const std::string& scene_name) {
 }
 
 cv::Mat cast_shadow(const cv::Mat& depth, double tilt_deg, double azimuth_deg) {
-  CV_Assert(depth.type() == CV_32F);
+  if (depth.type() != CV_32F) throw Error(ErrorKind::usage, "cast_shadow: depth must be CV_32F");
   cv::Mat shadow = cv::Mat::zeros(depth.size(), CV_8U);
   const double t = radians(tilt_deg);
   if (std::sin(t) < 1e-6) return shadow;  // a lamp on the axis casts no visible shadow
@@ -127,7 +127,10 @@ cv::Mat cast_shadow(const cv::Mat& depth, double tilt_deg, double azimuth_deg) {
 
 Scene kiosk_capture(const Scene& clean, const KioskCapture& k) {
   check(k);
-  CV_Assert(!clean.normal.empty() && clean.normal.size() == clean.depth.size());
+  if (clean.normal.size() != clean.depth.size() || clean.normal.type() != CV_32FC3 ||
+      clean.mask.size() != clean.depth.size() || clean.mask.type() != CV_8U ||
+      clean.albedo.size() != clean.depth.size() || clean.albedo.type() != CV_32FC3)
+    throw Error(ErrorKind::usage, "kiosk capture: the scene lacks its normal, mask or albedo");
   const cv::Size size = clean.depth.size();
   cv::RNG rng(k.seed);
   const cv::Mat paper_texture = low_frequency(size, k.texture, rng);

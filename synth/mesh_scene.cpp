@@ -42,6 +42,9 @@ Scene mesh_scene(std::string name, const TriangleMesh& mesh, const MeshPose& pos
     throw Error(ErrorKind::usage, "mesh scene " + name + ": the mesh is empty");
   if (paints < 1 || paints > static_cast<int>(std::size(palette)))
     throw Error(ErrorKind::usage, "mesh scene " + name + ": paints must be 1..6");
+  for (const auto& q : mesh.points)
+    if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]))
+      throw Error(ErrorKind::usage, "mesh scene " + name + ": a point is not finite");
   const int n = static_cast<int>(mesh.points.size());
   for (const auto& f : mesh.faces)
     for (const int i : f)
@@ -117,14 +120,14 @@ Scene mesh_scene(std::string name, const TriangleMesh& mesh, const MeshPose& pos
     const cv::Vec3d &a = p[f[0]], &b = p[f[1]], &c = p[f[2]];
     const double area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
     if (std::abs(area) < 1e-12) continue;  // edge-on: covers no pixel centre
-    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({a[0], b[0], c[0]}))));
-    const int x1 =
-        std::min(size.width - 1, static_cast<int>(std::floor(std::max({a[0], b[0], c[0]}))));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a[1], b[1], c[1]}))));
-    const int y1 =
-        std::min(size.height - 1, static_cast<int>(std::floor(std::max({a[1], b[1], c[1]}))));
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
+    // Clamped to the frame before the casts: a point far outside (a huge offset) is no int.
+    const auto px = [](double v, int hi) { return std::clamp(v, -1.0, static_cast<double>(hi)); };
+    const int x0 = static_cast<int>(std::ceil(px(std::min({a[0], b[0], c[0]}), size.width))),
+              x1 = static_cast<int>(std::floor(px(std::max({a[0], b[0], c[0]}), size.width))),
+              y0 = static_cast<int>(std::ceil(px(std::min({a[1], b[1], c[1]}), size.height))),
+              y1 = static_cast<int>(std::floor(px(std::max({a[1], b[1], c[1]}), size.height)));
+    for (int y = std::max(0, y0); y <= std::min(size.height - 1, y1); ++y) {
+      for (int x = std::max(0, x0); x <= std::min(size.width - 1, x1); ++x) {
         const double wa = ((b[0] - x) * (c[1] - y) - (c[0] - x) * (b[1] - y)) / area;
         const double wb = ((c[0] - x) * (a[1] - y) - (a[0] - x) * (c[1] - y)) / area;
         const double wc = 1 - wa - wb;

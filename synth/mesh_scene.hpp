@@ -28,7 +28,8 @@ struct MeshPose {
 // on the backdrop: depth = height above it, in px. `paints` paints (1..6) from a palette of
 // figurine colours, each a patch of the surface around one of `paints` points drawn by `seed`.
 // Normals are the mesh's, interpolated across each triangle. Throws Error(usage) for an empty
-// mesh, a face naming a missing point, paints outside 1..6, or bad options (check_options).
+// mesh, a point not finite, a face naming a missing point, paints outside 1..6, or bad options
+// (check_options).
 Scene mesh_scene(std::string name, const TriangleMesh& mesh, const MeshPose& pose, int paints,
                  std::uint64_t seed, const SceneOptions& options);
 

@@ -132,6 +132,7 @@ BackdropModel backdrop_from_border(const cv::Mat& bgr) {
 
   BackdropModel m;
   cv::Vec<double, 6> coef(start, 0, 0, 0, 0, 0);
+  std::vector<char> fitted_on = keep;
   for (int round = 0; round < 6; ++round) {
     std::vector<float> b, g;
     cv::Matx<double, 6, 6> ata = cv::Matx<double, 6, 6>::zeros();
@@ -144,7 +145,11 @@ BackdropModel backdrop_from_border(const cv::Mat& bgr) {
       ata += t * t.t();
       atb += t * double(bins[i].brightness);
     }
-    if (b.size() < 8) break;  // the border is mostly object: keep what the last round found
+    if (b.size() < 8) {  // the border is mostly object: keep what the last round fitted on
+      keep.swap(fitted_on);
+      break;
+    }
+    std::copy(keep.begin(), keep.end(), fitted_on.begin());
     m.chroma = {median(b), median(g)};
     cv::Mat solution;
     cv::solve(cv::Mat(ata), cv::Mat(atb), solution, cv::DECOMP_SVD);

@@ -14,8 +14,8 @@ constexpr float chroma_floor = 0.010f;
 constexpr float brighter = 0.10f;
 // Darker than this share of the backdrop: deeper than a shadow with any ambient light.
 constexpr float darkest_shadow = 0.12f;
-// Darker than this share of the backdrop and of its colour: a shadow, or an object's rim turned
-// away from the light, whose colour is too dark to tell. Such pixels join an object they touch.
+// Darker than this share of the backdrop and of its colour: a shadow, or a patch of the
+// backdrop's colour on the object, shaded. Backdrop, except inside a hole that is mostly such.
 constexpr float uncertain_below = 0.9f;
 // A single pixel's chromaticity spreads about this much more than the 3x3 mean's.
 constexpr float edge_spread = 2.0f;

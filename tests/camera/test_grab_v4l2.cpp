@@ -70,7 +70,10 @@ TEST_F(Grab, OneFrameOfTheFakeCameraAfterItsExposureSettles) {
 TEST_F(Grab, TheFirstFrameOfAReplayConfiguration) {
   const fs::path frames = test::make_frames("grab-replay", cv::Scalar(10, 20, 30), 2);
   const fs::path config = work / "shadescan.toml";
-  std::ofstream(config) << "[source]\nkind = \"replay\"\npath = \"" << frames.string() << "\"\n";
+  // Its background is missing: grab is how it is made, so it must not need it.
+  std::ofstream(config) << "[source]\nkind = \"replay\"\npath = \"" << frames.string()
+                        << "\"\n[pipeline]\nbackground = \"" << (work / "none.png").string()
+                        << "\"\n";
   const fs::path out = work / "first.png";
   const GrabRun run = grab("--config " + config.string() + " -o " + out.string());
   fs::remove_all(frames);

@@ -97,6 +97,16 @@ TEST(PlyHeader, EveryOtherBreakOfTheGrammarIsRefused) {
             std::string::npos);
   EXPECT_NE(why(with(header, "format binary_little_endian 1.0\n", ""), 1000).find("format"),
             std::string::npos);
+  // An element of no property would let any count through: two billion vertices of nothing.
+  EXPECT_NE(why("ply\nformat ascii 1.0\nelement vertex 2147483648\nend_header\n", 1000)
+                .find("without properties"),
+            std::string::npos);
+  EXPECT_NE(why(with(header, "element face 2\n", "element nothing 5\nelement face 2\n"), 1000)
+                .find("without properties"),
+            std::string::npos);
+  // Comments may come before the format line.
+  EXPECT_NO_THROW(
+      check_ply_header(with(header, "format", "comment first\nformat"), header.size() + 20 + body));
 }
 
 }  // namespace
