@@ -33,6 +33,7 @@ struct EvalArgs {
   std::vector<std::string> modes;
   std::string size = "640x480";
   double noise = 0;
+  int jpeg = 0;
   std::string capture = "both";
   std::vector<std::string> sets;
   bool renders = false;
@@ -52,6 +53,7 @@ void run(const EvalArgs& args) {
   options.modes = args.modes;
   options.size = parse_size(args.size, "--size");
   options.noise_sigma = args.noise;
+  options.jpeg_quality = args.jpeg;
   if (args.capture == "both") {
     options.captures = {"clean", "kiosk"};
   } else if (args.capture == "clean" || args.capture == "kiosk") {
@@ -131,6 +133,10 @@ void add_eval_command(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--size", args->size, "WIDTHxHEIGHT of the scenes")->capture_default_str();
   cmd->add_option("--noise", args->noise, "Gaussian noise on the pictures, sigma in grey levels")
+      ->capture_default_str();
+  cmd->add_option("--jpeg", args->jpeg,
+                  "JPEG quality the clean pictures are compressed at after the noise, 1..100 "
+                  "(0: none)")
       ->capture_default_str();
   cmd->add_option("--capture", args->capture,
                   "clean (the paper's conditions), kiosk (backdrop paper, lamp off the axis, cast "

@@ -65,6 +65,7 @@ void check_names(const EvalOptions& options) {
   synth::SceneOptions probe;
   probe.size = options.size;
   probe.noise_sigma = options.noise_sigma;
+  probe.jpeg_quality = options.jpeg_quality;
   synth::check_options(probe);
 }
 
@@ -81,6 +82,7 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
   synth::SceneOptions scene_options;
   scene_options.size = options.size;
   scene_options.noise_sigma = options.noise_sigma;
+  scene_options.jpeg_quality = options.jpeg_quality;
   for (const auto& name : scenes) {
     const synth::Scene clean = make_any_scene(name, scene_options);
     for (const auto& capture : options.captures) {

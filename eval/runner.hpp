@@ -30,6 +30,7 @@ struct EvalOptions {
   std::vector<std::string> modes;   // empty = every mode
   cv::Size size{640, 480};
   double noise_sigma = 0;  // Gaussian noise on the clean pictures, grey levels (truth stays exact)
+  int jpeg_quality = 0;    // JPEG after the noise on the clean pictures, 1..100; 0 = none
   // How each scene is pictured: "clean", "kiosk" (synth::kiosk_capture under
   // synth::kiosk_for(scene)), or both, each a row of its own.
   std::vector<std::string> captures{"clean"};

@@ -8,6 +8,7 @@
 #include "pipeline/paper/cutting.hpp"
 #include "pipeline/paper/flat_regions.hpp"
 #include "pipeline/paper/median_smooth.hpp"
+#include "pipeline/paper/mesh_boundary.hpp"
 #include "pipeline/pixel_values.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
@@ -24,8 +25,22 @@ void intensity_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
   r.depth = r.level;
 }
 
-void flat_regions_stage(const cv::Mat&, const Params&, Reconstruction& r) {
-  r.depth = flat_regions(r.mesh, r.depth);
+// The paper's reading, made to hold on a real sensor (Params::level_patch): interior vertices
+// read a patch's median, which keeps a step edge where a mean would smear the rim into the flat
+// region beside it; outline vertices read their own pixel, as the patch would reach across it.
+void paper_intensity_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
+  intensity_stage(bgr, params, r);
+  if (params.level_patch <= 0) return;
+  std::vector<char> interior = boundary_vertices(r.mesh);
+  for (auto& v : interior) v = !v;
+  r.level = sample_levels_median(bgr, r.outline.mask, r.pixels, interior,
+                                 parse_intensity(params.intensity), params.depth_scale,
+                                 params.level_patch);
+  r.depth = r.level;
+}
+
+void flat_regions_stage(const cv::Mat&, const Params& params, Reconstruction& r) {
+  r.depth = flat_regions(r.mesh, r.depth, params.plateau_fringe);
 }
 
 void cutting_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
@@ -81,6 +96,7 @@ void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
 }
 
 constexpr Stage kIntensity{"intensity", intensity_stage};
+constexpr Stage kPaperIntensity{"intensity", paper_intensity_stage};
 constexpr Stage kFlatRegions{"flat_regions", flat_regions_stage};
 constexpr Stage kCutting{"cutting", cutting_stage};
 constexpr Stage kMedianSmooth{"median_smooth", median_smooth_stage};
@@ -95,7 +111,7 @@ const std::vector<Mode>& modes() {
        "Sintunata & Aoki 2015: HSV V, flat-region search, cutting, median smoothing",
        IntensityKind::value,
        "canny",
-       {kIntensity, kFlatRegions, kCutting, kMedianSmooth}},
+       {kPaperIntensity, kFlatRegions, kCutting, kMedianSmooth}},
       {"value",
        "HSV V as depth, nothing else (the paper's Fig. 5)",
        IntensityKind::value,

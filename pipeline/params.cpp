@@ -132,6 +132,14 @@ const std::vector<Field>& fields() {
     choice("intensity", "auto | value (HSV V) | gray (RGB grey)", &Params::intensity,
            {"auto", "value", "gray"});
     real("depth_scale", "depth of intensity 1.0", &Params::depth_scale, 1e-6, 1e6);
+    integer("level_patch",
+            "paper: interior vertices read the median of the object pixels within this many px "
+            "(0 = their own pixel, the paper's text)",
+            &Params::level_patch, 0, 7);
+    real("plateau_fringe",
+         "paper: neighbours of a plateau (10+ vertices) within this many levels of its mean "
+         "join it (0 = off, the paper's text)",
+         &Params::plateau_fringe, 0, 100);
     integer("kmeans_k", "colour clusters of the cutting step", &Params::kmeans_k, 2, 16);
     f.push_back({{"kmeans_seed", "seed of the k-means initialisation"},
                  [](Params& p, std::string_view v) {

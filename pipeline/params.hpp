@@ -34,6 +34,15 @@ struct Params {
   // Depth (Section IV-D).
   std::string intensity = "auto";  // "auto" (the mode's), "value" (HSV V) or "gray" (RGB grey)
   double depth_scale = 100;        // intensity 0..1 times this is the depth
+  // The paper's readings on a real sensor (issue 9, part 4; 0 and 0 are the text to the letter).
+  // level_patch: an interior vertex's intensity is the median of the object pixels within this
+  // many px (a (2 n + 1)^2 square), so that sensor noise and JPEG do not break the equality the
+  // flat-region search tests; outline vertices keep their own pixel, where the patch would reach
+  // across the rim. plateau_fringe: a vertex next to a plateau of at least 10 vertices whose
+  // level is within this of the plateau's mean level belongs to it (the halo JPEG rings around
+  // an edge), so that only the plateau's real border sets its depth.
+  int level_patch = 2;
+  double plateau_fringe = 5;
   int kmeans_k = 3;
   std::uint64_t kmeans_seed = 1;   // fixed so that one image always gives one model
   int kmeans_samples = 4096;       // object pixels sampled for clustering (cost is per sample)

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.hpp"
 #include "base/hash.hpp"
+#include "synth/surface.hpp"
 
 namespace shadescan::synth {
 namespace {
@@ -199,11 +199,7 @@ Scene kiosk_capture(const Scene& clean, const KioskCapture& k) {
     radiance += noise;
   }
   radiance.convertTo(out.image, CV_8UC3);  // rounds and saturates, as the sensor clips
-  if (k.jpeg_quality > 0) {
-    std::vector<unsigned char> jpeg;
-    cv::imencode(".jpg", out.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, k.jpeg_quality});
-    out.image = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-  }
+  if (k.jpeg_quality > 0) compress_jpeg(out.image, k.jpeg_quality);
   return out;
 }
 

@@ -192,7 +192,7 @@ Scene mesh_scene(std::string name, const TriangleMesh& mesh, const MeshPose& pos
             cv::saturate_cast<unsigned char>(255.0 * albedo[ch] * nv[2]);
     }
   }
-  if (options.noise_sigma > 0) add_noise(scene.image, options.noise_sigma, options.noise_seed);
+  apply_sensor(scene.image, options);
   return scene;
 }
 

@@ -40,6 +40,9 @@ struct SceneOptions {
   // The depth, mask, albedo and shading stay noise-free.
   double noise_sigma = 0;
   std::uint64_t noise_seed = 1;  // fixed, so one set of options always gives one picture
+  // JPEG quality the picture is compressed at after the noise (1..100), as a camera's MJPEG
+  // would; 0 = none.
+  int jpeg_quality = 0;
 };
 
 // Sizes the scenes accept: each side in [min_side, max_side].

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <vector>
 
 #include "base/error.hpp"
 
@@ -32,6 +34,17 @@ void add_noise(cv::Mat& image, double sigma, std::uint64_t seed) {
   noisy.convertTo(image, CV_8UC3);  // rounds and saturates to 0..255
 }
 
+void compress_jpeg(cv::Mat& image, int quality) {
+  std::vector<unsigned char> jpeg;
+  cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, quality});
+  image = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+}
+
+void apply_sensor(cv::Mat& image, const SceneOptions& options) {
+  if (options.noise_sigma > 0) add_noise(image, options.noise_sigma, options.noise_seed);
+  if (options.jpeg_quality > 0) compress_jpeg(image, options.jpeg_quality);
+}
+
 void check_options(const SceneOptions& options) {
   const cv::Size s = options.size;
   if (s.width < min_side || s.width > max_side || s.height < min_side || s.height > max_side) {
@@ -41,6 +54,9 @@ void check_options(const SceneOptions& options) {
   }
   if (!std::isfinite(options.noise_sigma) || options.noise_sigma < 0) {
     throw Error(ErrorKind::usage, "noise must be a finite number >= 0");
+  }
+  if (options.jpeg_quality < 0 || options.jpeg_quality > 100) {
+    throw Error(ErrorKind::usage, "JPEG quality must be 0 (none) or 1..100");
   }
   if (!std::isfinite(options.offset.x) || !std::isfinite(options.offset.y)) {
     throw Error(ErrorKind::usage, "offset must be finite");
@@ -92,7 +108,7 @@ Scene render(std::string name, const SceneOptions& options, const Surface& surfa
       }
     }
   }
-  if (options.noise_sigma > 0) add_noise(scene.image, options.noise_sigma, options.noise_seed);
+  apply_sensor(scene.image, options);
   return scene;
 }
 

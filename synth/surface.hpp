@@ -35,13 +35,19 @@ struct SurfacePoint {
 // that scenes describe their geometry around a fixed centre. std::nullopt = backdrop.
 using Surface = std::function<std::optional<SurfacePoint>(cv::Point2d)>;
 
-// Throws Error(usage) for a size outside [min_side, max_side], a negative or non-finite noise
-// or a non-finite offset.
+// Throws Error(usage) for a size outside [min_side, max_side], a negative or non-finite noise,
+// a JPEG quality outside 0..100 or a non-finite offset.
 void check_options(const SceneOptions& options);
 
 // Adds Gaussian noise of `sigma` grey levels to an 8-bit BGR picture (rounded, saturated), the
 // same for one seed.
 void add_noise(cv::Mat& image, double sigma, std::uint64_t seed);
+
+// Compresses an 8-bit BGR picture to JPEG at `quality` (1..100) and decodes it again.
+void compress_jpeg(cv::Mat& image, int quality);
+
+// Noise, then JPEG, as SceneOptions asks: the last step of every scene's picture.
+void apply_sensor(cv::Mat& image, const SceneOptions& options);
 
 // Samples the surface at every pixel; a point whose height is not positive counts as backdrop.
 // Checks the options first.

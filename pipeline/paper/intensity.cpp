@@ -55,6 +55,37 @@ std::vector<double> sample_levels(const cv::Mat& bgr, const std::vector<cv::Poin
   return out;
 }
 
+std::vector<double> sample_levels_median(const cv::Mat& bgr, const cv::Mat& mask,
+                                         const std::vector<cv::Point>& pixels,
+                                         const std::vector<char>& patch, IntensityKind kind,
+                                         double depth_scale, int radius) {
+  std::vector<double> out = sample_levels(bgr, pixels, kind, depth_scale);
+  if (radius <= 0) return out;
+  const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>((2 * radius + 1) * (2 * radius + 1)));
+  for (std::size_t v = 0; v < pixels.size(); ++v) {
+    if (!patch[v]) continue;
+    const cv::Point q = pixels[v];
+    const cv::Rect square =
+        cv::Rect(q.x - radius, q.y - radius, 2 * radius + 1, 2 * radius + 1) & frame;
+    values.clear();
+    for (int y = square.y; y < square.y + square.height; ++y) {
+      const auto* m = mask.ptr<unsigned char>(y);
+      const auto* c = bgr.ptr<cv::Vec3b>(y);
+      for (int x = square.x; x < square.x + square.width; ++x) {
+        if (m[x] != 0)
+          values.push_back(kind == IntensityKind::value ? hsv_value(c[x]) : rgb_gray(c[x]));
+      }
+    }
+    if (values.empty()) continue;  // q on no object pixel: keep its own reading
+    const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+    std::nth_element(values.begin(), mid, values.end());
+    out[v] = std::round(*mid * depth_scale);
+  }
+  return out;
+}
+
 std::vector<cv::Vec3b> sample_colors(const cv::Mat& bgr, const std::vector<cv::Point>& pixels) {
   std::vector<cv::Vec3b> out;
   out.reserve(pixels.size());

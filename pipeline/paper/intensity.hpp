@@ -23,6 +23,13 @@ std::vector<cv::Point> sample_pixels(const cv::Mat& mask, const std::vector<cv::
 std::vector<double> sample_levels(const cv::Mat& bgr, const std::vector<cv::Point>& pixels,
                                   IntensityKind kind, double depth_scale);
 
+// As sample_levels, but where `patch[v]` is set, vertex v's intensity is the median of the
+// object pixels (mask != 0) within `radius` px of its pixel, a (2 radius + 1)^2 square.
+std::vector<double> sample_levels_median(const cv::Mat& bgr, const cv::Mat& mask,
+                                         const std::vector<cv::Point>& pixels,
+                                         const std::vector<char>& patch, IntensityKind kind,
+                                         double depth_scale, int radius);
+
 std::vector<cv::Vec3b> sample_colors(const cv::Mat& bgr, const std::vector<cv::Point>& pixels);
 
 }  // namespace shadescan

@@ -32,7 +32,7 @@ TEST(EvalCli, WritesTheTableCsvChartAndRenders) {
   EXPECT_EQ(rows[0], "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou");
   EXPECT_EQ(rows[1].rfind("sphere-plate,value,0.3", 0), 0u) << rows[1];  // ~0.31
   EXPECT_EQ(rows[2].rfind("sphere-plate,paper,0.0", 0), 0u) << rows[2];  // ~0.02
-  EXPECT_NE(rows[1].find(",clean,0.9"), std::string::npos) << rows[1];  // IoU ~0.99
+  EXPECT_NE(rows[1].find(",clean,0.9"), std::string::npos) << rows[1];   // IoU ~0.99
   EXPECT_EQ(rows[3].rfind("sphere-plate,value,", 0), 0u) << rows[3];
   EXPECT_NE(rows[3].find(",kiosk,0.9"), std::string::npos) << rows[3];
   // The paper's Fig. 2 fix does not survive the kiosk's lamp, noise and JPEG (issue 9): paper's
@@ -77,6 +77,8 @@ TEST(EvalCli, UnknownSceneOrModeIsUsageAndWritesNothing) {
   EXPECT_EQ(run_shadescan({"eval", "--modes", "magic", "--out", out.string()}).exit_code, 2);
   EXPECT_EQ(run_shadescan({"eval", "--size", "64", "--out", out.string()}).exit_code, 2);
   EXPECT_EQ(run_shadescan({"eval", "--capture", "studio", "--out", out.string()}).exit_code, 2);
+  EXPECT_EQ(run_shadescan({"eval", "--jpeg", "101", "--out", out.string()}).exit_code, 2);
+  EXPECT_EQ(run_shadescan({"eval", "--jpeg", "-1", "--out", out.string()}).exit_code, 2);
   EXPECT_EQ(run_shadescan({"eval", "--set", "sfs_downsample=0", "--out", out.string()}).exit_code,
             2);
   EXPECT_FALSE(fs::exists(out));

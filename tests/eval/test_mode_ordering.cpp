@@ -58,6 +58,37 @@ TEST_F(ModeOrdering, ColorSfsBeatsThePaperWhereAlbedoVaries) {
   EXPECT_LT(nrmse("patches", "color-sfs") * 2, nrmse("patches", "paper"));
 }
 
+// Issue 9, part 4: the Fig. 2 fix survives a real sensor (noise sigma 2.5, then JPEG q85), and
+// the readings that make it survive leave the clean picture's result within 0.005.
+TEST(PaperThroughNoise, StillThreeTimesCloserThanValueOnTheSphereOnAPlate) {
+  EvalOptions options;
+  options.scenes = {"sphere-plate"};
+  options.modes = {"value", "paper"};
+  options.noise_sigma = 2.5;
+  options.jpeg_quality = 85;
+  const auto rows = run_eval(options);
+  ASSERT_EQ(rows.size(), 2u);
+  const double value = rows[0].agreement.nrmse, paper = rows[1].agreement.nrmse;
+  EXPECT_LT(3 * paper, value) << "paper " << paper << ", value " << value;
+  // The paper to the letter loses the fix there.
+  options.modes = {"paper"};
+  options.params.level_patch = 0;
+  options.params.plateau_fringe = 0;
+  EXPECT_GT(run_eval(options)[0].agreement.nrmse, value / 2);
+}
+
+TEST(PaperThroughNoise, TheCleanSphereOnAPlateMovesByAtMost0005) {
+  EvalOptions options;
+  options.scenes = {"sphere-plate"};
+  options.modes = {"paper"};
+  const double robust = run_eval(options)[0].agreement.nrmse;
+  options.params.level_patch = 0;
+  options.params.plateau_fringe = 0;
+  const double letter = run_eval(options)[0].agreement.nrmse;
+  EXPECT_NEAR(robust, letter, 0.005);
+  EXPECT_LT(robust, 0.03);
+}
+
 TEST(Eval, UnknownNamesAreUsageErrors) {
   EvalOptions options;
   options.scenes = {"teapot"};

@@ -5,7 +5,9 @@
 
 #include "pipeline/paper/cutting.hpp"
 #include "pipeline/paper/flat_regions.hpp"
+#include "pipeline/paper/intensity.hpp"
 #include "pipeline/paper/median_smooth.hpp"
+#include "pipeline/paper/mesh_boundary.hpp"
 
 namespace shadescan {
 namespace {
@@ -75,6 +77,94 @@ TEST(FlatRegions, EqualLevelsWithoutAFlatTriangleAreNoPlateau) {
   EXPECT_EQ(flat_regions(m, {40, 40, 90}), (std::vector<double>{40, 40, 90}));
   // A mesh that is all one plateau has no differing neighbour and keeps its level.
   EXPECT_EQ(flat_regions(m, {40, 40, 40}), (std::vector<double>{40, 40, 40}));
+}
+
+// A grid of 3 rows x `columns` vertices, each cell split into two triangles; level[column].
+PlanarMesh strip(int columns) {
+  PlanarMesh m;
+  const auto at = [&](int row, int col) { return row * columns + col; };
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < columns; ++col) m.points.emplace_back(col * 10.0f, row * 10.0f);
+  for (int row = 0; row + 1 < 3; ++row) {
+    for (int col = 0; col + 1 < columns; ++col) {
+      m.faces.push_back({at(row, col), at(row + 1, col), at(row, col + 1)});
+      m.faces.push_back({at(row, col + 1), at(row + 1, col), at(row + 1, col + 1)});
+    }
+  }
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < columns; ++col) {
+      if (col + 1 < columns) m.edges.emplace_back(at(row, col), at(row, col + 1));
+      if (row + 1 < 3) m.edges.emplace_back(at(row, col), at(row + 1, col));
+      if (row + 1 < 3 && col + 1 < columns)
+        m.edges.emplace_back(at(row, col + 1), at(row + 1, col));
+    }
+  }
+  for (auto& e : m.edges) e = std::minmax(e.first, e.second);
+  return m;
+}
+
+std::vector<double> levels_by_column(const std::vector<double>& column_level) {
+  std::vector<double> level;
+  for (int row = 0; row < 3; ++row)
+    level.insert(level.end(), column_level.begin(), column_level.end());
+  return level;
+}
+
+// Columns 0-3 are a plateau of 12 vertices at 50; column 4 (53) is the halo JPEG leaves beside an
+// edge; column 5 (20) is the plateau's real border.
+TEST(FlatRegions, AFringeJoinsALargePlateauSoOnlyTheRealBorderCounts) {
+  const PlanarMesh m = strip(6);
+  const auto level = levels_by_column({50, 50, 50, 50, 53, 20});
+  // The paper: the fringe is the differing neighbour, and the plateau barely moves.
+  const auto paper = flat_regions(m, level, 0);
+  EXPECT_DOUBLE_EQ(paper[0], 53);
+  EXPECT_DOUBLE_EQ(paper[5], 20);
+  // With a fringe of 5 levels, column 4 belongs to the plateau, which takes its border's 20.
+  const auto fringed = flat_regions(m, level, 5);
+  for (int col = 0; col <= 4; ++col) EXPECT_DOUBLE_EQ(fringed[col], 20) << col;
+  EXPECT_DOUBLE_EQ(fringed[5], 20);
+  // A neighbour further than the fringe from the plateau's level stays a neighbour.
+  EXPECT_EQ(flat_regions(m, levels_by_column({50, 50, 50, 50, 56, 20}), 5),
+            flat_regions(m, levels_by_column({50, 50, 50, 50, 56, 20}), 0));
+}
+
+TEST(FlatRegions, ASmallPlateauTakesInNoFringe) {
+  // Columns 0-2: 9 vertices, one fewer than kFringePlateau.
+  static_assert(kFringePlateau == 10);
+  const PlanarMesh m = strip(5);
+  const auto level = levels_by_column({50, 50, 50, 53, 20});
+  EXPECT_EQ(flat_regions(m, level, 5), flat_regions(m, level, 0));
+  EXPECT_DOUBLE_EQ(flat_regions(m, level, 5)[0], 53);
+}
+
+TEST(MeshBoundary, OnlyTheMiddleRowsInnerVerticesAreInterior) {
+  const auto boundary = boundary_vertices(strip(4));
+  // Row 1 (vertices 4..7): 5 and 6 are surrounded by faces, 4 and 7 end the row.
+  const std::vector<char> expected{1, 1, 1, 1, 1, 0, 0, 1, 1, 1, 1, 1};
+  EXPECT_EQ(boundary, expected);
+}
+
+// An object of V = 200 (left 12 columns), backdrop of V = 0 masked out, one hot pixel of 255.
+TEST(Intensity, APatchMedianIgnoresAHotPixelAndTheBackdrop) {
+  cv::Mat image(21, 21, CV_8UC3, cv::Scalar(0, 0, 0));
+  image(cv::Rect(0, 0, 12, 21)).setTo(cv::Scalar(200, 50, 50));
+  cv::Mat mask(image.size(), CV_8U, cv::Scalar(0));
+  mask(cv::Rect(0, 0, 12, 21)).setTo(255);
+  image.at<cv::Vec3b>(10, 10) = {255, 255, 255};
+  const std::vector<cv::Point> pixels{{10, 10}, {11, 3}};
+  const double object = std::round(200 / 255.0 * 100);  // 78
+  // Own pixel: the hot pixel reads 100.
+  EXPECT_EQ(sample_levels(image, pixels, IntensityKind::value, 100),
+            (std::vector<double>{100, object}));
+  // The median of the 5 x 5 object pixels: the hot pixel is one of 15; the backdrop, a third of
+  // the square at (11, 3), is not read.
+  EXPECT_EQ(sample_levels_median(image, mask, pixels, {1, 1}, IntensityKind::value, 100, 2),
+            (std::vector<double>{object, object}));
+  // Vertices not marked for a patch keep their own pixel; radius 0 is the paper's reading.
+  EXPECT_EQ(sample_levels_median(image, mask, pixels, {0, 1}, IntensityKind::value, 100, 2),
+            (std::vector<double>{100, object}));
+  EXPECT_EQ(sample_levels_median(image, mask, pixels, {1, 1}, IntensityKind::value, 100, 0),
+            (std::vector<double>{100, object}));
 }
 
 TEST(MedianSmooth, TakesTheMedianWithinTheRadius) {
