@@ -82,8 +82,9 @@ endfunction()
 
 enable_testing()
 
-# Each folder owns its CMakeLists.txt, in the order of the layers.
-foreach(dir base pipeline io capture config daemon synth eval render cli tests bench)
+# Each folder owns its CMakeLists.txt, in the order of the layers; man/ (the manual pages) before
+# tests/, which checks them.
+foreach(dir base pipeline io capture config daemon synth eval render cli man tests bench)
   add_subdirectory(${dir})
 endforeach()
 # libFuzzer targets (tests/fuzz, scripts/fuzz): clang only, with -DSHADESCAN_SANITIZE.

@@ -33,7 +33,7 @@ function(shadescan_add_tests prefix)
   endforeach()
 endfunction()
 
-foreach(dir base pipeline io synth eval render capture camera fakev4l2 config daemon cli)
+foreach(dir base pipeline io synth eval render capture camera fakev4l2 config daemon cli man)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
