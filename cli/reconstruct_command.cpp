@@ -74,7 +74,7 @@ void publish(const Model& model, const fs::path& out, const cv::Mat& texture,
   for (std::size_t i = written.size(); i-- > 0;) commit_file(written[i], targets[i], false);
 }
 
-nlohmann::json summary(const Reconstruction& r, const Params& params,
+nlohmann::json summary(const Reconstruction& r, const Model& model, const Params& params,
                        const std::vector<fs::path>& files, double total_ms) {
   nlohmann::json j;
   j["mode"] = params.mode;
@@ -86,8 +86,9 @@ nlohmann::json summary(const Reconstruction& r, const Params& params,
   for (const ObjectSummary& o : summarise_objects(r.outline))
     j["object_list"].push_back(
         {{"area_px", o.area}, {"bbox", {o.bounds.x, o.bounds.y, o.bounds.width, o.bounds.height}}});
-  j["vertices"] = r.mesh.points.size();
-  j["faces"] = r.mesh.faces.size();
+  // The published model's: with solid = true, walls and back included.
+  j["vertices"] = model.n_vertices();
+  j["faces"] = model.n_faces();
   j["delta"] = r.delta;
   j["clusters"] = nlohmann::json::array();
   for (std::size_t c = 0; c < r.clusters.sizes.size(); ++c) {
@@ -122,7 +123,7 @@ void run(const ReconstructArgs& args) {
 
   const auto start = std::chrono::steady_clock::now();
   const Reconstruction r = reconstruct(image, params, mask, background);
-  const Model model = build_model(r);
+  const Model model = build_model(r, params);
   const double total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
@@ -130,7 +131,7 @@ void run(const ReconstructArgs& args) {
   std::string json;
   publish(model, args.output, image, [&](const std::vector<fs::path>& files) {
     if (args.json)
-      json = summary(r, params, files, total_ms)
+      json = summary(r, model, params, files, total_ms)
                  .dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   });
   if (args.json) std::cout << json << '\n';

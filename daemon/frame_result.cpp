@@ -24,9 +24,9 @@ FrameResult process_frame(const Frame& frame, const Params& params, const std::s
   try {
     const Reconstruction r = reconstruct(frame.bgr, params, {}, background);
     const auto start = std::chrono::steady_clock::now();
-    auto model = std::make_unique<Model>(build_model(r));
-    result.vertices = r.mesh.points.size();
-    result.faces = r.mesh.faces.size();
+    auto model = std::make_unique<Model>(build_model(r, params));
+    result.vertices = model->n_vertices();
+    result.faces = model->n_faces();
     result.delta = r.delta;
     result.timings = r.timings;
     result.timings.push_back({"build_model", std::chrono::duration<double, std::milli>(

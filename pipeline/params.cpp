@@ -91,6 +91,14 @@ const std::vector<Field>& fields() {
                    },
                    [=](const Params& p) { return p.*member; }});
     };
+    auto flag = [&](const char* key, const char* help, bool Params::*member) {
+      f.push_back({{key, help},
+                   [=](Params& p, std::string_view v) {
+                     if (v != "true" && v != "false") bad_value(key, v, "true or false");
+                     p.*member = v == "true";
+                   },
+                   [=](const Params& p) { return std::string(p.*member ? "true" : "false"); }});
+    };
     // The mode list lives in modes.cpp; mode names are checked there, when the mode is looked up,
     // so that adding a mode does not mean editing this table.
     f.push_back({{"mode", "depth method: paper (default), value, gray, ... (see `modes`)"},
@@ -172,6 +180,12 @@ const std::vector<Field>& fields() {
     real("sfs_rim_shading",
          "color-sfs: silhouette pixels with S below this are rims (z = 0), others cliffs",
          &Params::sfs_rim_shading, 0, 1);
+    flag("solid",
+         "true: the model is closed into a watertight solid (walls down the outline, a flat "
+         "back) for 3D printing; false: the relief alone, an open surface",
+         &Params::solid);
+    real("base_depth", "solid: the flat back's distance below the lowest vertex, depth units",
+         &Params::base_depth, 1e-3, 1e6);
     f.push_back({{"max_pixels", "largest input accepted, width x height"},
                  [](Params& p, std::string_view v) {
                    p.max_pixels = parse_integer("max_pixels", v, 1, 1'000'000'000);

@@ -59,6 +59,12 @@ struct Params {
   double sfs_smooth = 0;               // color-sfs: Gaussian sigma (px) on S against noise; 0 = off
   double sfs_rim_shading = 0.5;        // color-sfs: silhouette pixels darker than this may be rims
 
+  // The published model (io/model.hpp): the relief as it is, an open surface, or closed into a
+  // printable solid: side walls down the outline to a flat back base_depth below the lowest
+  // vertex (depth units).
+  bool solid = false;
+  double base_depth = 5;
+
   // Input bounds, checked from the image header before any decoding.
   std::int64_t max_pixels = 50'000'000;
 };
