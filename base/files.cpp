@@ -166,6 +166,14 @@ void write_file_atomic(const fs::path& target, std::string_view data, const fs::
   StagedFile(target, data, staging).commit();
 }
 
+void check_writable(const fs::path& target) {
+  std::error_code ec;
+  // rename(2) cannot replace a directory with a file, and a probe beside it would not tell.
+  if (fs::is_directory(target, ec)) throw Error(ErrorKind::io, target.string() + " is a directory");
+  // The very write an atomic publish starts with; never committed, so it is removed.
+  const StagedFile probe(target, "");
+}
+
 std::string unused_name(const fs::path& dir, std::string_view name,
                         std::span<const std::string_view> suffixes, std::size_t max_stem) {
   const std::string stem(name.substr(0, max_stem));

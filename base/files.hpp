@@ -71,6 +71,12 @@ class StagedFile {
 void write_file_atomic(const std::filesystem::path& target, std::string_view data,
                        const std::filesystem::path& staging = {});
 
+// Throws Error(io) naming the path when write_file_atomic(target, ..) beside it would fail now:
+// `target` is a directory, its folder is missing, or no file can be created there (permissions,
+// a read-only mount, a full disk). For outputs that must be refused at start rather than at their
+// first write; the temporary file it writes to find out is removed before it returns.
+void check_writable(const std::filesystem::path& target);
+
 // Renames `staged` (already written and fsynced) over `target`, then fsyncs target's directory
 // when `durable`. Throws Error(io) naming both paths; a failed rename removes `staged`.
 void commit_file(const std::filesystem::path& staged, const std::filesystem::path& target,

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "base/error.hpp"
+#include "base/files.hpp"
 #include "io/image_decode.hpp"
 #include "io/model_files.hpp"
 #include "pipeline/modes.hpp"
@@ -235,9 +236,16 @@ void read_background(const Reader& r, const toml::node* node, std::string_view o
 
 void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
   const std::string p = "output.";
-  r.only(t, p, {"spool", "formats", "keep"});
+  r.only(t, p, {"spool", "formats", "keep", "metrics"});
   o.spool = r.text(t, p, "spool", o.spool.string());
   if (o.spool.empty()) r.fail(t.get("spool"), p + "spool", "must not be empty");
+  o.metrics = r.text(t, p, "metrics", "");
+  if (const toml::node* node = t.get("metrics")) {
+    if (o.metrics.empty()) r.fail(node, p + "metrics", "must not be empty");
+    if (!o.metrics.has_filename())
+      r.fail(node, p + "metrics",
+             "must name a file, not a directory (\"" + o.metrics.string() + "\")");
+  }
   o.keep = r.integer(t, p, "keep", o.keep, 0);
   if (const toml::node* node = t.get("formats")) {
     const auto* list = node->as_array();
@@ -252,6 +260,32 @@ void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
         r.fail(&item, p + "formats", "\"" + s->get() + "\" is listed twice");
       o.formats.push_back(s->get());
     }
+  }
+}
+
+// The same directory, judged on the names alone (the spool may not exist yet).
+bool same_directory(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const auto normal = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path n = std::filesystem::absolute(p, ec).lexically_normal();
+    return n.has_filename() ? n : n.parent_path();  // "/var/spool/x/" is "/var/spool/x"
+  };
+  return normal(a) == normal(b);
+}
+
+// output.metrics is probed at start as pipeline.background is read: an unwritable path stops the
+// daemon naming the key, where a failed write would only be logged while the daemon runs on
+// without metrics. Only when the key is set: the default lies in the spool, which the daemon
+// creates and checks itself at start, as it does a spool still to be created that the key names.
+void check_metrics(const Reader& r, const toml::node* node, const Config& config) {
+  const std::filesystem::path& path = config.output.metrics;
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::exists(folder, ec) && same_directory(folder, config.output.spool)) return;
+  try {
+    check_writable(path);
+  } catch (const Error& e) {
+    r.fail(node, "output.metrics", e.what());
   }
 }
 
@@ -271,7 +305,7 @@ const char* to_string(SourceKind kind) noexcept {
   return "unknown";
 }
 
-Config parse_config(std::string_view text, std::string_view origin, bool background) {
+Config parse_config(std::string_view text, std::string_view origin, bool daemon_files) {
   const Reader r{std::string(origin)};
   toml::table root;
   try {
@@ -291,14 +325,16 @@ Config parse_config(std::string_view text, std::string_view origin, bool backgro
   if (const toml::table* t = r.table(root, "pipeline"))
     read_pipeline(r, *t, config.pipeline, config.workers);
   if (const toml::table* t = r.table(root, "output")) read_output(r, *t, config.output);
-  if (background && !config.pipeline.background.empty()) {
+  if (daemon_files && !config.pipeline.background.empty()) {
     const toml::table* t = r.table(root, "pipeline");
     read_background(r, t ? t->get("background") : nullptr, origin, config);
   }
+  if (daemon_files && !config.output.metrics.empty())
+    check_metrics(r, root["output"]["metrics"].node(), config);
   return config;
 }
 
-Config load_config(const std::filesystem::path& file, bool background) {
+Config load_config(const std::filesystem::path& file, bool daemon_files) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     throw Error(ErrorKind::config,
@@ -306,11 +342,16 @@ Config load_config(const std::filesystem::path& file, bool background) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_config(text.str(), file.string(), background);
+  return parse_config(text.str(), file.string(), daemon_files);
 }
 
 std::filesystem::path inbox_path(const Config& config) {
   return config.source.inbox.empty() ? config.output.spool / "inbox" : config.source.inbox;
+}
+
+std::filesystem::path metrics_path(const Config& config) {
+  return config.output.metrics.empty() ? config.output.spool / "metrics.prom"
+                                       : config.output.metrics;
 }
 
 }  // namespace shadescan

@@ -38,7 +38,8 @@ struct SourceConfig {
 struct OutputConfig {
   std::filesystem::path spool = "/var/spool/shadescan";
   std::vector<std::string> formats = {"om"};
-  int keep = 1000;  // records kept in out/; 0 = unlimited
+  int keep = 1000;                // records kept in out/; 0 = unlimited
+  std::filesystem::path metrics;  // output.metrics; empty = <spool>/metrics.prom (metrics_path)
 };
 
 struct Config {
@@ -56,15 +57,20 @@ inline constexpr const char* default_config_path = "/etc/shadescan/shadescan.tom
 
 // Throws Error(config) whose message starts with the file name (and line, when known) and names
 // the offending key: "shadescan.toml:4: source.fps: must be a number >= 0".
-// `background` false leaves pipeline.background unread (`shadescan grab`, which makes that picture,
-// must work when it is missing or stale).
-Config load_config(const std::filesystem::path& file, bool background = true);
+// The files the daemon needs from its start are tried here, so that a bad one is refused like
+// any bad value: pipeline.background is read, and an output.metrics that is set is probed for
+// writing (a file created beside it and removed). `daemon_files` false skips both (`shadescan
+// grab`, which makes that picture, must work when it is missing or stale, and writes no metrics).
+Config load_config(const std::filesystem::path& file, bool daemon_files = true);
 
 // As load_config, on text; `origin` names it in messages.
-Config parse_config(std::string_view text, std::string_view origin, bool background = true);
+Config parse_config(std::string_view text, std::string_view origin, bool daemon_files = true);
 
 // The watch inbox after defaulting: source.inbox, or <spool>/inbox when it is not set.
 std::filesystem::path inbox_path(const Config& config);
+
+// The Prometheus metrics file after defaulting: output.metrics, or <spool>/metrics.prom.
+std::filesystem::path metrics_path(const Config& config);
 
 // Whether two source tables describe the same source, so that a reload that changes only the
 // pipeline or output keeps the source (and its camera) open.

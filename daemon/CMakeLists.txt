@@ -1,9 +1,9 @@
 # shadescand: the daemon. Everything but main() is in the library, so tests link the same code.
 shadescan_library(shadescan_daemon
-  HEADERS args.hpp frame_id.hpp frame_result.hpp log.hpp loop.hpp make_source.hpp notify.hpp
-          record.hpp signals.hpp spool.hpp status.hpp worker_pool.hpp
-  SOURCES args.cpp frame_id.cpp frame_result.cpp log.cpp loop.cpp make_source.cpp notify.cpp
-          record.cpp signals.cpp spool.cpp status.cpp worker_pool.cpp
+  HEADERS args.hpp frame_id.hpp frame_result.hpp log.hpp loop.hpp make_source.hpp metrics.hpp
+          notify.hpp record.hpp signals.hpp spool.hpp status.hpp worker_pool.hpp
+  SOURCES args.cpp frame_id.cpp frame_result.cpp log.cpp loop.cpp make_source.cpp metrics.cpp
+          notify.cpp record.cpp signals.cpp spool.cpp status.cpp worker_pool.cpp
   PUBLIC shadescan_config shadescan_capture shadescan_models shadescan_pipeline shadescan_base
          nlohmann_json::nlohmann_json
   PRIVATE CLI11::CLI11 PkgConfig::SYSTEMD)

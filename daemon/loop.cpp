@@ -6,10 +6,12 @@
 #include <optional>
 
 #include "base/error.hpp"
+#include "base/files.hpp"
 #include "daemon/frame_id.hpp"
 #include "daemon/frame_result.hpp"
 #include "daemon/log.hpp"
 #include "daemon/make_source.hpp"
+#include "daemon/metrics.hpp"
 #include "daemon/notify.hpp"
 #include "daemon/status.hpp"
 #include "daemon/worker_pool.hpp"
@@ -43,6 +45,12 @@ struct RetiredSources {
 struct InFlight {
   Frame frame;
   Clock::time_point started;
+};
+
+// A frame the workers finished, waiting for its turn to be published.
+struct Ready {
+  Finished finished;
+  Clock::time_point started;  // when it was taken from the source
 };
 
 class Loop {
@@ -166,8 +174,13 @@ class Loop {
   void collect(milliseconds wait) {
     while (std::optional<Finished> f = pool_->next_finished(wait)) {
       wait = milliseconds(0);
-      in_flight_.erase(f->order);
-      ready_.emplace(f->order, std::move(*f));
+      const auto taken = in_flight_.find(f->order);
+      Clock::time_point started = Clock::now();
+      if (taken != in_flight_.end()) {
+        started = taken->second.started;
+        in_flight_.erase(taken);
+      }
+      ready_.emplace(f->order, Ready{std::move(*f), started});
     }
   }
 
@@ -270,7 +283,8 @@ class Loop {
   }
 
   // Puts a result into the spool; false when the spool refuses (it is then retried).
-  bool deliver(Finished& f) {
+  bool deliver(Ready& ready) {
+    Finished& f = ready.finished;
     const FrameResult& r = f.result;
     const bool quarantine = !r.ok() && d_.source->quarantines_failures();
     std::string quarantined_as;
@@ -302,14 +316,17 @@ class Loop {
       blocked_ = false;
       status_.state = stopping_ ? DaemonState::stopping : DaemonState::running;
     }
+    metrics_.frame.observe(std::chrono::duration<double>(Clock::now() - ready.started).count());
     if (r.ok()) {
       ++status_.frames_published;
+      metrics_.published(r.timings, std::chrono::system_clock::now());
       log(LogLevel::info, "published " + r.id + " (" + f.frame.origin +
                               "): " + std::to_string(r.vertices) + " vertices, " +
                               std::to_string(r.faces) + " faces");
       d_.source->acknowledge(f.frame, FrameOutcome::published);
     } else {
       ++status_.frames_failed;
+      ++metrics_.failed[r.error_kind.value_or(ErrorKind::internal)];
       log(LogLevel::warning, "failed " + r.id + " (" + f.frame.origin + "): " + r.error);
       status_.last_error = f.frame.origin + ": " + r.error;
       if (quarantine) {
@@ -323,7 +340,8 @@ class Loop {
   }
 
   void release_ready() {
-    for (auto& [order, f] : ready_) d_.source->acknowledge(f.frame, FrameOutcome::released);
+    for (auto& [order, r] : ready_)
+      d_.source->acknowledge(r.finished.frame, FrameOutcome::released);
     if (!ready_.empty()) next_publish_ = ready_.rbegin()->first + 1;
     ready_.clear();
   }
@@ -393,6 +411,26 @@ class Loop {
       if (status_write_error_ != e.what()) log(LogLevel::error, e.what());
       status_write_error_ = e.what();
     }
+    // The default file is in the spool, staged in tmp/ as status.json is (tmp/ is emptied at
+    // start); one set elsewhere, a collector's folder perhaps on another mount, beside itself.
+    const std::filesystem::path metrics = metrics_path(d_.config);
+    try {
+      write_file_atomic(
+          metrics, metrics_text(status_, metrics_),
+          d_.config.output.metrics.empty() ? d_.spool->tmp() : std::filesystem::path());
+      metrics_write_error_.clear();
+      // A reload moved the file: the old one would be read on, its numbers frozen, beside the
+      // new one's same series.
+      if (!metrics_written_.empty() && metrics_written_ != metrics) {
+        std::error_code ignored;
+        std::filesystem::remove(metrics_written_, ignored);
+      }
+      metrics_written_ = metrics;
+    } catch (const Error& e) {
+      if (metrics_write_error_ != e.what())
+        log(LogLevel::error, std::string("metrics: ") + e.what());
+      metrics_write_error_ = e.what();
+    }
     notifier_.status(status_line(status_));
   }
 
@@ -400,10 +438,11 @@ class Loop {
   SignalFd& signals_;
   Notifier notifier_;
   DaemonStatus status_;
+  DaemonMetrics metrics_;
   RateMeter meter_{Clock::now()};
   std::unique_ptr<WorkerPool> pool_;
   std::map<std::uint64_t, InFlight> in_flight_;  // by capture order
-  std::map<std::uint64_t, Finished> ready_;      // finished, waiting for their turn
+  std::map<std::uint64_t, Ready> ready_;         // finished, waiting for their turn
   std::uint64_t next_order_ = 0;
   std::uint64_t next_publish_ = 0;
   bool blocked_ = false;  // the spool refused the next result; retried at next_try_
@@ -416,6 +455,8 @@ class Loop {
   RetiredSources retired_;
   std::string last_source_error_;
   std::string status_write_error_;
+  std::string metrics_write_error_;
+  std::filesystem::path metrics_written_;  // where the metrics were last written
 };
 
 }  // namespace

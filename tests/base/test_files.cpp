@@ -119,5 +119,32 @@ TEST(EnsureDirectory, CreatesParentsAndRefusesAFile) {
   EXPECT_THROW(ensure_directory(dir / "file"), Error);
 }
 
+// output.metrics is refused at start through this: what it refuses, and that it leaves nothing.
+TEST(CheckWritable, RefusesWhatAnAtomicWriteWouldFailOnAndLeavesNothing) {
+  TempDir dir;
+  check_writable(dir / "m.prom");
+  EXPECT_TRUE(entries(dir.path()).empty());  // the probe is gone, the target never made
+  write_file_atomic(dir / "m.prom", "old");
+  check_writable(dir / "m.prom");
+  EXPECT_EQ(slurp(dir / "m.prom"), "old");
+  EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"m.prom"});
+  fs::create_directory(dir / "folder");
+  write_file_atomic(dir / "file", "x");
+  for (const auto& [path, why] :
+       {std::pair{dir / "missing" / "m.prom", "No such file"},
+        std::pair{dir / "folder", "is a directory"}, std::pair{dir / "file" / "m.prom", ""},
+        // sysfs refuses new files even to root, for whom permission bits are no obstacle.
+        std::pair{fs::path("/sys/shadescan-probe.prom"), "/sys"}}) {
+    try {
+      check_writable(path);
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::io);
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(entries(dir.path()), (std::vector<std::string>{"file", "folder", "m.prom"}));
+}
+
 }  // namespace
 }  // namespace shadescan

@@ -2,7 +2,10 @@
 // struct, and every bad key or value is refused with the key's name (and line).
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -32,6 +35,72 @@ TEST(Config, DocumentedDefaultFileGivesTheDefaults) {
   EXPECT_EQ(c.output.keep, 1000);
   EXPECT_EQ(describe(c.pipeline), describe(Params{}));
   EXPECT_EQ(inbox_path(c), "/var/spool/shadescan/inbox");
+  EXPECT_EQ(metrics_path(c), "/var/spool/shadescan/metrics.prom");
+  EXPECT_EQ(metrics_path(d), "/var/spool/shadescan/metrics.prom");
+}
+
+// The documented file shows output.metrics commented out with its default, since that follows
+// output.spool; uncommented, it must be the same default.
+TEST(Config, DocumentedDefaultFileShowsTheMetricsDefault) {
+  const std::string text = default_file();
+  const std::string line = "# metrics = \"/var/spool/shadescan/metrics.prom\"\n";
+  ASSERT_NE(text.find("\n" + line), std::string::npos);
+  std::string uncommented = text;
+  uncommented.replace(uncommented.find("\n" + line) + 1, 2, "");
+  // Not probed: the spool of the documented file need not exist where the tests run.
+  const Config c = parse_config(uncommented, "uncommented.toml", false);
+  EXPECT_EQ(c.output.metrics, "/var/spool/shadescan/metrics.prom");
+  EXPECT_EQ(metrics_path(c), metrics_path(parse_config(text, "shadescan.toml")));
+}
+
+// output.metrics follows output.spool unless set; when set it is probed at start, so that an
+// unwritable path stops the daemon naming the file, line and key (issue 13).
+TEST(Config, MetricsFollowsTheSpoolAndIsProbedWhenSet) {
+  namespace fs = std::filesystem;
+  EXPECT_EQ(metrics_path(parse_config("[output]\nspool = \"s\"\n", "k.toml")), "s/metrics.prom");
+  std::string made = ::testing::TempDir() + "/shadescan-metrics-XXXXXX";
+  ASSERT_NE(::mkdtemp(made.data()), nullptr);
+  const fs::path dir = made;
+  const auto with = [](const std::string& metrics, const std::string& spool = "spool") {
+    return "[output]\nmetrics = \"" + metrics + "\"\nspool = \"" + spool + "\"\n";
+  };
+  const Config c = parse_config(with((dir / "m.prom").string()), "k.toml");
+  EXPECT_EQ(metrics_path(c), dir / "m.prom");
+  EXPECT_TRUE(fs::is_empty(dir));  // the probe's file removed, the metrics not yet written
+  // A file directly in a spool still to be created: the daemon creates and checks the spool.
+  const Config fresh = parse_config(
+      with((dir / "new-spool" / "m.prom").string(), (dir / "new-spool/").string()), "k.toml");
+  EXPECT_EQ(metrics_path(fresh), dir / "new-spool" / "m.prom");
+  EXPECT_FALSE(fs::exists(dir / "new-spool"));
+  // shadescan grab reads the configuration without the daemon's files.
+  EXPECT_NO_THROW(parse_config(with("/nonexistent/m.prom"), "k.toml", false));
+
+  fs::create_directory(dir / "folder");
+  const auto refused = [](const std::string& text) {
+    try {
+      parse_config(text, "k.toml");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::config);
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "accepted: " << text;
+    return std::string();
+  };
+  for (const auto& [metrics, why] : {
+           std::pair{std::string("/nonexistent/m.prom"), "cannot create a file in /nonexistent"},
+           std::pair{(dir / "new-spool" / "m.prom").string(), "new-spool: No such file"},
+           std::pair{(dir / "folder").string(), "is a directory"},
+           // sysfs refuses new files even to root, for whom permission bits are no obstacle.
+           std::pair{std::string("/sys/shadescan.prom"), "/sys"},
+           std::pair{(dir / "folder/").string(), "must name a file"},
+           std::pair{std::string(""), "must not be empty"},
+       }) {
+    const std::string e = refused(with(metrics));
+    EXPECT_EQ(e.rfind("k.toml:2: output.metrics: ", 0), 0u) << e;
+    EXPECT_NE(e.find(why), std::string::npos) << e;
+  }
+  EXPECT_EQ(refused("[output]\nmetrics = 3\n"), "k.toml:2: output.metrics: must be a string");
+  fs::remove_all(dir);
 }
 
 // The [pipeline] keys are documented commented out, so that the file never overrides a default
@@ -213,6 +282,8 @@ INSTANTIATE_TEST_SUITE_P(
                     BadCase{"[output]\nformats = \"om\"\n", "output.formats"},
                     BadCase{"[output]\nkeep = -1\n", "output.keep"},
                     BadCase{"[output]\nspool = \"\"\n", "output.spool"},
+                    BadCase{"[output]\nmetrics = \"\"\n", "output.metrics"},
+                    BadCase{"[output]\nmetrics = \"/nonexistent/m.prom\"\n", "output.metrics"},
                     BadCase{"[output]\nsppol = \"/x\"\n", "output.sppol: unknown key"},
                     BadCase{"[sauce]\nkind = \"watch\"\n", "sauce: unknown table"},
                     BadCase{"source = 3\n", "source"},
