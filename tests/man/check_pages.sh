@@ -23,7 +23,7 @@ pages=("$@")
 
 # Documented before config.cpp accepts them (work in progress elsewhere): required to be in
 # shadescan.toml(5) only once config.cpp has them, but not refused as unknown meanwhile.
-pending_keys=(output.metrics)
+pending_keys=()
 
 failures=0
 fail() {
