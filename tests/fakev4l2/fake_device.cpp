@@ -92,12 +92,43 @@ FakeDevice::FakeDevice(int fd, FakeConfig config)
       fourcc_(config_.formats.front()) {
   std::lock_guard lock(plug_.mutex);
   generation_ = plug_.generation;
+  plug_.priorities[this] = V4L2_PRIORITY_DEFAULT;
+  if (plug_.fourcc == 0) plug_.fourcc = fourcc_;
+}
+
+void FakeDevice::load_format() {
+  std::lock_guard lock(plug_.mutex);
+  if (fourcc_ != plug_.fourcc || width_ != plug_.width || height_ != plug_.height)
+    payloads_.clear();  // frames encoded for another format
+  fourcc_ = plug_.fourcc;
+  width_ = plug_.width;
+  height_ = plug_.height;
+  fps_ = plug_.fps;
+}
+
+void FakeDevice::store_format() {
+  std::lock_guard lock(plug_.mutex);
+  plug_.fourcc = fourcc_;
+  plug_.width = width_;
+  plug_.height = height_;
+  plug_.fps = fps_;
 }
 
 FakeDevice::~FakeDevice() {
   std::unique_lock lock(mutex_);
   streamoff_locked();
   buffers_.clear();
+  std::lock_guard plug_lock(plug_.mutex);
+  plug_.priorities.erase(this);
+  if (plug_.queue_owner == this) plug_.queue_owner = nullptr;
+  if (plug_.priorities.empty()) {
+    // The last close: the next open starts from the defaults, so one test's S_FMT is not the
+    // next one's surprise (uvcvideo would keep it while the camera stays plugged).
+    plug_.fourcc = 0;
+    plug_.width = 640;
+    plug_.height = 480;
+    plug_.fps = 30;
+  }
 }
 
 bool FakeDevice::gone_locked() const {
@@ -121,10 +152,65 @@ void FakeDevice::wake_pollers() {
   changed_.notify_all();
 }
 
+int FakeDevice::priority_check() const {
+  std::lock_guard lock(plug_.mutex);
+  const v4l2_priority mine = plug_.priorities.at(this);
+  for (const auto& [open, value] : plug_.priorities)
+    if (value > mine) return -EBUSY;
+  return 0;
+}
+
+int FakeDevice::queue_check() const {
+  std::lock_guard lock(plug_.mutex);
+  return plug_.queue_owner != nullptr && plug_.queue_owner != this ? -EBUSY : 0;
+}
+
+int FakeDevice::priority(unsigned long request, v4l2_priority& value) {
+  std::lock_guard lock(plug_.mutex);
+  if (request == VIDIOC_G_PRIORITY) {
+    value = V4L2_PRIORITY_UNSET;
+    for (const auto& [open, p] : plug_.priorities) value = std::max(value, p);
+    return 0;
+  }
+  if (value < V4L2_PRIORITY_BACKGROUND || value > V4L2_PRIORITY_RECORD) return -EINVAL;
+  const v4l2_priority mine = plug_.priorities.at(this);
+  for (const auto& [open, p] : plug_.priorities)
+    if (p > mine) return -EBUSY;
+  plug_.priorities[this] = value;
+  return 0;
+}
+
 int FakeDevice::ioctl(unsigned long request, void* arg) {
   std::unique_lock lock(mutex_);
   if (gone_locked()) return -ENODEV;
+  load_format();
   switch (request) {
+    case VIDIOC_S_FMT:
+    case VIDIOC_S_PARM:
+    case VIDIOC_S_INPUT:
+    case VIDIOC_REQBUFS:
+    case VIDIOC_STREAMON:
+    case VIDIOC_STREAMOFF:
+      if (const int rc = priority_check(); rc != 0) return rc;
+      break;
+    default:
+      break;
+  }
+  switch (request) {
+    case VIDIOC_REQBUFS:
+    case VIDIOC_QBUF:
+    case VIDIOC_DQBUF:
+    case VIDIOC_STREAMON:
+    case VIDIOC_STREAMOFF:
+      if (const int rc = queue_check(); rc != 0) return rc;
+      break;
+    default:
+      break;
+  }
+  switch (request) {
+    case VIDIOC_G_PRIORITY:
+    case VIDIOC_S_PRIORITY:
+      return priority(request, *static_cast<v4l2_priority*>(arg));
     case VIDIOC_QUERYCAP:
       return querycap(*static_cast<v4l2_capability*>(arg));
     case VIDIOC_ENUM_FMT:
@@ -209,6 +295,7 @@ int FakeDevice::enum_framesizes(v4l2_frmsizeenum& size) {
   const bool known = std::find(config_.formats.begin(), config_.formats.end(), size.pixel_format) !=
                      config_.formats.end();
   if (!known || size.index >= std::size(kSizes)) return -EINVAL;
+  std::memset(size.reserved, 0, sizeof size.reserved);
   size.type = V4L2_FRMSIZE_TYPE_DISCRETE;
   size.discrete.width = static_cast<std::uint32_t>(kSizes[size.index].width);
   size.discrete.height = static_cast<std::uint32_t>(kSizes[size.index].height);
@@ -223,6 +310,7 @@ int FakeDevice::enum_frameintervals(v4l2_frmivalenum& interval) {
            static_cast<std::uint32_t>(s.height) == interval.height;
   });
   if (!known || !size_ok || interval.index >= std::size(kRates)) return -EINVAL;
+  std::memset(interval.reserved, 0, sizeof interval.reserved);
   interval.type = V4L2_FRMIVAL_TYPE_DISCRETE;
   interval.discrete.numerator = 1;
   interval.discrete.denominator = static_cast<std::uint32_t>(kRates[interval.index]);
@@ -267,21 +355,29 @@ int FakeDevice::g_fmt(v4l2_format& format) const {
 int FakeDevice::s_fmt(v4l2_format& format) {
   if (const int rc = try_fmt(format); rc != 0) return rc;
   if (!buffers_.empty()) return -EBUSY;  // vb2: the format is fixed while buffers exist
+  {
+    std::lock_guard lock(plug_.mutex);
+    if (plug_.queue_owner != nullptr) return -EBUSY;  // another open's buffers
+  }
   fourcc_ = format.fmt.pix.pixelformat;
   width_ = static_cast<int>(format.fmt.pix.width);
   height_ = static_cast<int>(format.fmt.pix.height);
+  payloads_.clear();
+  store_format();
   return 0;
 }
 
 int FakeDevice::parm(v4l2_streamparm& parm, bool set) {
   if (parm.type != V4L2_BUF_TYPE_VIDEO_CAPTURE) return -EINVAL;
   v4l2_captureparm& capture = parm.parm.capture;
+  if (set && queue_check() != 0) return -EBUSY;  // another open is streaming at its rate
   if (set && capture.timeperframe.numerator != 0 && capture.timeperframe.denominator != 0) {
     const double wanted =
         static_cast<double>(capture.timeperframe.denominator) / capture.timeperframe.numerator;
     fps_ = *std::min_element(std::begin(kRates), std::end(kRates), [&](int a, int b) {
       return std::abs(a - wanted) < std::abs(b - wanted);
     });
+    store_format();
   }
   std::memset(&capture, 0, sizeof capture);
   capture.capability = V4L2_CAP_TIMEPERFRAME;
@@ -296,6 +392,9 @@ int FakeDevice::reqbufs(v4l2_requestbuffers& request) {
     return -EINVAL;
   }
   request.capabilities = V4L2_BUF_CAP_SUPPORTS_MMAP;
+  // No cache hints (V4L2_BUF_CAP_SUPPORTS_MMAP_CACHE_HINTS): vb2 clears the memory flags asked.
+  request.flags = 0;
+  std::memset(request.reserved, 0, sizeof request.reserved);
   for (const auto& buffer : buffers_) {
     if (buffer->user_mappings > 0) return -EBUSY;  // vb2 refuses to free mapped buffers
   }
@@ -308,6 +407,8 @@ int FakeDevice::reqbufs(v4l2_requestbuffers& request) {
         std::make_unique<FakeBuffer>(length, static_cast<std::uint32_t>(i * page_rounded(length))));
   }
   request.count = count;
+  std::lock_guard lock(plug_.mutex);
+  plug_.queue_owner = count > 0 ? this : nullptr;
   return 0;
 }
 
@@ -408,6 +509,7 @@ void FakeDevice::streamoff_locked() {
   for (auto& buffer : buffers_) buffer->queued = buffer->done = false;
   queued_.clear();
   done_.clear();
+  changed_.notify_all();  // a blocking DQBUF on another thread returns now (EINVAL)
   if (!gone_locked()) {
     pollfd ready{fd_, POLLIN, 0};
     std::uint64_t one = 0;

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -27,6 +28,16 @@ struct PlugState {
   std::chrono::steady_clock::time_point unplugged_at;
   std::uint64_t generation = 0;        // bumps at each unplug: older opens are dead files
   std::uint64_t frames_this_plug = 0;  // dequeued frames since the last (re)plug
+  // What every open of one device shares, as a V4L2 driver's state is per device, not per file:
+  // each open's priority (v4l2_prio_state: the highest one rules), and vb2's queue owner, the
+  // open whose REQBUFS allocated the buffers (other opens get EBUSY for the queue's ioctls).
+  std::map<const void*, v4l2_priority> priorities;
+  const void* queue_owner = nullptr;
+  // The format and rate, set by any open and seen by all (0: not set since the last close).
+  std::uint32_t fourcc = 0;
+  int width = 640;
+  int height = 480;
+  int fps = 30;
 };
 
 PlugState& plug_state(const std::string& path);
@@ -71,6 +82,15 @@ class FakeDevice {
 
  private:
   bool gone_locked() const;
+  // 0, or -EBUSY when another open holds a higher priority (video_ioctl2's INFO_FL_PRIO check).
+  int priority_check() const;
+  // 0, or -EBUSY when another open owns the buffer queue (vb2_queue_is_busy).
+  int queue_check() const;
+  int priority(unsigned long request, v4l2_priority& value);
+  // The device's format and rate into this open's copy (at each ioctl), and back (after S_FMT
+  // and S_PARM).
+  void load_format();
+  void store_format();
   int querycap(v4l2_capability& cap);
   int enum_fmt(v4l2_fmtdesc& desc);
   int enum_framesizes(v4l2_frmsizeenum& size);

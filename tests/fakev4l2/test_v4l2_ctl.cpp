@@ -1,5 +1,6 @@
 // The fake is faithful enough for the real v4l2-ctl (v4l-utils): it lists the formats and
-// streams frames through mmap, both directly and through libv4l2 (-w).
+// streams frames through mmap, both directly and through libv4l2 (-w); and the kernel's own
+// conformance suite, v4l2-compliance, finds no failure in it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,12 +23,14 @@ struct ToolRun {
   std::string output;
 };
 
-// Runs v4l2-ctl under the fake (timeout guards against a hang), capturing stdout and stderr.
-ToolRun v4l2_ctl(const fs::path& work, const std::string& env, const std::string& args) {
+// Runs a v4l-utils tool under the fake (timeout guards against a hang), capturing stdout and
+// stderr.
+ToolRun v4l_tool(const std::string& tool, const fs::path& work, const std::string& env,
+                 const std::string& args) {
   const fs::path log = work / "out.txt";
   const std::string command =
       "env LD_PRELOAD=" FAKEV4L2_LIBRARY " FAKEV4L2_DEVICE=/dev/video-fake0 " + env +
-      " timeout 30 v4l2-ctl -d /dev/video-fake0 " + args + " > " + log.string() + " 2>&1";
+      " timeout 60 " + tool + " -d /dev/video-fake0 " + args + " > " + log.string() + " 2>&1";
   ToolRun run;
   const int rc = std::system(command.c_str());
   run.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -36,6 +39,10 @@ ToolRun v4l2_ctl(const fs::path& work, const std::string& env, const std::string
   text << in.rdbuf();
   run.output = text.str();
   return run;
+}
+
+ToolRun v4l2_ctl(const fs::path& work, const std::string& env, const std::string& args) {
+  return v4l_tool("v4l2-ctl", work, env, args);
 }
 
 std::vector<unsigned char> read_bytes(const fs::path& path) {
@@ -115,6 +122,19 @@ TEST_F(V4l2Ctl, UnplugEndsTheStreamWithoutAHang) {
   EXPECT_EQ(fs::file_size(out), 5u * 640 * 480 * 2);
   // v4l2-ctl stops at the failed re-queue of the 5th buffer (ENODEV) and says so.
   EXPECT_NE(run.output.find("qbuf error"), std::string::npos) << run.output;
+}
+
+// Every test of the suite, streaming (-s: 60 frames each through MMAP with no poll, select and
+// epoll) included, passes; the header of fakev4l2.cpp names what the fake leaves out.
+TEST_F(V4l2Ctl, TheKernelsConformanceSuiteFindsNoFailure) {
+  if (std::system("command -v v4l2-compliance > /dev/null") != 0)
+    GTEST_SKIP() << "no v4l2-compliance";
+  const ToolRun run = v4l_tool("v4l2-compliance", work.path(), "", "-s");
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("Failed: 0"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("test MMAP (epoll): OK"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("test blocking wait: OK"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("test VIDIOC_G/S_PRIORITY: OK"), std::string::npos) << run.output;
 }
 
 }  // namespace
