@@ -101,7 +101,7 @@ const std::vector<Field>& fields() {
     };
     // The mode list lives in modes.cpp; mode names are checked there, when the mode is looked up,
     // so that adding a mode does not mean editing this table.
-    f.push_back({{"mode", "depth method: paper (default), value, gray, ... (see `modes`)"},
+    f.push_back({{"mode", "depth method: paper (default) or another mode --mode lists"},
                  [](Params& p, std::string_view v) {
                    if (v.empty()) bad_value("mode", v, "a mode name");
                    p.mode = std::string(v);
