@@ -38,6 +38,8 @@ find_package(CGAL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# tinygltf (libtinygltf-dev): its header only, compiled into shadescan_models (io/gltf.hpp).
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(LIBCAMERA REQUIRED IMPORTED_TARGET libcamera)

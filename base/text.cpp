@@ -1,5 +1,6 @@
 #include "base/text.hpp"
 
+#include <charconv>
 #include <cstring>
 #include <system_error>
 
@@ -83,6 +84,20 @@ std::string lowercase_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   if (!ext.empty()) ext.erase(0, 1);
   return lowercase(ext);
+}
+
+std::optional<std::pair<int, int>> parse_size(std::string_view text) {
+  const auto at = text.find('x');
+  if (at == std::string_view::npos) return std::nullopt;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  int w = 0, h = 0;
+  const auto a = std::from_chars(begin, begin + at, w);
+  const auto b = std::from_chars(begin + at + 1, end, h);
+  if (a.ec != std::errc{} || a.ptr != begin + at || b.ec != std::errc{} || b.ptr != end)
+    return std::nullopt;
+  if (w <= 0 || h <= 0) return std::nullopt;
+  return std::pair{w, h};
 }
 
 std::string errno_text(int err) { return std::generic_category().message(err); }

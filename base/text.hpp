@@ -2,8 +2,10 @@
 // Small text helpers shared by every folder: lists in messages, file extensions, errno.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace shadescan {
@@ -20,6 +22,11 @@ std::string lowercase_extension(const std::filesystem::path& path);
 // that are not valid UTF-8 become \xNN, a backslash becomes \\. File names are whatever bytes
 // an inbox writer chose; unescaped, a newline in one would forge a log line of any priority.
 std::string printable(std::string_view text);
+
+// "640x480" as {640, 480}: two positive whole numbers separated by 'x' and nothing else (no
+// sign, space or unit); nullopt otherwise. The one reading of WIDTHxHEIGHT, for the CLI's
+// --size options and the configuration's output.preview_size.
+std::optional<std::pair<int, int>> parse_size(std::string_view text);
 
 // strerror(err), thread-safe.
 std::string errno_text(int err);

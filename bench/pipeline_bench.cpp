@@ -1,4 +1,5 @@
-// Each stage of the pipeline and the whole reconstruct(), on one core, on the paper's scenes.
+// Each stage of the pipeline and the whole reconstruct(), on one core, on the paper's scenes; and
+// what the daemon adds per frame for the spool's "png" preview and "glb".
 // Run: build/bench/shadescan_bench   (numbers go in README.md)
 #include <benchmark/benchmark.h>
 
@@ -8,7 +9,9 @@
 #include <opencv2/core.hpp>
 
 #include "base/frame_memory.hpp"
+#include "io/glb_file.hpp"
 #include "io/model.hpp"
+#include "io/png_file.hpp"
 #include "pipeline/backdrop/backdrop_outline.hpp"
 #include "pipeline/paper/cutting.hpp"
 #include "pipeline/paper/flat_regions.hpp"
@@ -20,6 +23,7 @@
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/eikonal.hpp"
 #include "pipeline/sfs/materials.hpp"
+#include "render/render.hpp"
 #include "synth/capture.hpp"
 #include "synth/scene.hpp"
 
@@ -38,6 +42,12 @@ const synth::Scene& scene(int height) {
 const Reconstruction& reference(int height) {
   static const Reconstruction vga = reconstruct(scene(480).image, Params{});
   static const Reconstruction hd = reconstruct(scene(1080).image, Params{});
+  return height == 480 ? vga : hd;
+}
+
+const Model& reference_model(int height) {
+  static const Model vga = build_model(reference(480));
+  static const Model hd = build_model(reference(1080));
   return height == 480 ? vga : hd;
 }
 
@@ -117,6 +127,34 @@ void BM_MedianSmooth(benchmark::State& state) {
 void BM_BuildModel(benchmark::State& state) {
   const auto& r = reference(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(build_model(r));
+}
+
+// The spool's "png" preview at its default size (output.preview_size, 480x360): the render's
+// three-quarter view, then the PNG encoding, each timed alone and together as Spool::stage
+// runs them (the write and fsync are the disk's, not timed here), of the models above.
+void BM_PreviewRender(benchmark::State& state) {
+  const Model& m = reference_model(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(render::render_model(m, render::View::iso, {480, 360}));
+}
+
+void BM_PreviewPng(benchmark::State& state) {
+  const cv::Mat picture = render::render_model(reference_model(static_cast<int>(state.range(0))),
+                                               render::View::iso, {480, 360});
+  for (auto _ : state) benchmark::DoNotOptimize(encode_png(picture, PngEffort::fast));
+}
+
+void BM_Preview(benchmark::State& state) {
+  const Model& m = reference_model(static_cast<int>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        encode_png(render::render_model(m, render::View::iso, {480, 360}), PngEffort::fast));
+}
+
+// The spool's "glb": the model serialised by tinygltf into memory.
+void BM_Glb(benchmark::State& state) {
+  const Model& m = reference_model(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(glb_bytes(m, "bench"));
 }
 
 // color-sfs works on every sfs_downsample-th pixel: its parts are timed on that grid, taken here
@@ -230,6 +268,10 @@ BENCHMARK(BM_FlatRegions) SIZES;
 BENCHMARK(BM_Cutting) SIZES;
 BENCHMARK(BM_MedianSmooth) SIZES;
 BENCHMARK(BM_BuildModel) SIZES;
+BENCHMARK(BM_PreviewRender) SIZES;
+BENCHMARK(BM_PreviewPng) SIZES;
+BENCHMARK(BM_Preview) SIZES;
+BENCHMARK(BM_Glb) SIZES;
 BENCHMARK(BM_SfsMaterials) SIZES;
 BENCHMARK(BM_SfsAlbedo) SIZES;
 BENCHMARK(BM_SfsRimSeeds) SIZES;
@@ -243,8 +285,9 @@ BENCHMARK(BM_Reconstruct)
 
 }  // namespace
 
-// Outside the anonymous namespace so that main can warm it up.
+// Outside the anonymous namespace so that main can warm them up.
 const Reconstruction& reference(int height);
+const Model& reference_model(int height);
 
 }  // namespace shadescan
 
@@ -254,6 +297,7 @@ int main(int argc, char** argv) {
   shadescan::keep_frame_memory();  // as the daemon does
   // Render and reconstruct the fixtures now, not inside the first timed iteration.
   for (int height : {480, 1080}) shadescan::reference(height);
+  for (int height : {480, 1080}) shadescan::reference_model(height);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

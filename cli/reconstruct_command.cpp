@@ -1,4 +1,4 @@
-// shadescan reconstruct IMAGE -o OUT.{om,ply,obj,stl} [--mode M] [--mask MASK] [--set K=V]...
+// shadescan reconstruct IMAGE -o OUT.{om,ply,obj,stl,glb} [--mode M] [--mask MASK] [--set K=V]...
 // [--json]
 
 #include <cerrno>
@@ -144,7 +144,7 @@ void add_reconstruct_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("reconstruct", "build a 3D model from one image");
   cmd->add_option("IMAGE", args->image, "input image (PNG, JPEG, WebP)")->required();
   cmd->add_option("-o,--output", args->output,
-                  "model to write; the extension picks the format: .om .ply .obj .stl")
+                  "model to write; the extension picks the format: .om .ply .obj .stl .glb")
       ->required();
   std::string mode_help = "depth method:";
   for (const auto& m : modes()) mode_help += "\n  " + m.name + ": " + m.summary;

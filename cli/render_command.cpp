@@ -33,7 +33,8 @@ void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand(
       "render", "draw a model as a picture (orthographic, z-buffered, vertex colours)");
-  cmd->add_option("MODEL", args->model, "model file (.om, .ply; .obj and .stl without colours)")
+  cmd->add_option("MODEL", args->model,
+                  "model file (.om, .ply; .obj and .stl without colours; not .glb)")
       ->required();
   cmd->add_option("-o,--output", args->output, "picture to write (.png)")->required();
   cmd->add_option("--view", args->view,

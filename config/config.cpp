@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -233,9 +234,21 @@ void read_background(const Reader& r, const toml::node* node, std::string_view o
                std::to_string(width) + "x" + std::to_string(height));
 }
 
+// output.preview_size: "WIDTHxHEIGHT", each side from 16 (the renderer's least) to 8192.
+cv::Size read_preview_size(const Reader& r, const toml::table& t, cv::Size fallback) {
+  const toml::node* node = t.get("preview_size");
+  if (!node) return fallback;
+  const auto* s = node->as_string();
+  const auto size = s ? parse_size(s->get()) : std::nullopt;
+  if (!size || size->first < 16 || size->second < 16 || size->first > 8192 || size->second > 8192)
+    r.fail(node, "output.preview_size",
+           "must be a string \"WIDTHxHEIGHT\", each side 16 to 8192 (e.g. \"480x360\")");
+  return {size->first, size->second};
+}
+
 void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
   const std::string p = "output.";
-  r.only(t, p, {"spool", "formats", "keep"});
+  r.only(t, p, {"spool", "formats", "keep", "preview_size"});
   o.spool = r.text(t, p, "spool", o.spool.string());
   if (o.spool.empty()) r.fail(t.get("spool"), p + "spool", "must not be empty");
   o.keep = r.integer(t, p, "keep", o.keep, 0);
@@ -243,7 +256,8 @@ void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
     const auto* list = node->as_array();
     if (!list || list->empty()) r.fail(node, p + "formats", "must be a non-empty array of names");
     o.formats.clear();
-    const auto& known = model_formats();
+    std::vector<std::string> known = model_formats();
+    known.emplace_back(preview_format);
     for (const toml::node& item : *list) {
       const auto* s = item.as_string();
       if (!s || std::find(known.begin(), known.end(), s->get()) == known.end())
@@ -251,8 +265,15 @@ void read_output(const Reader& r, const toml::table& t, OutputConfig& o) {
       if (std::find(o.formats.begin(), o.formats.end(), s->get()) != o.formats.end())
         r.fail(&item, p + "formats", "\"" + s->get() + "\" is listed twice");
       o.formats.push_back(s->get());
+      // Both would be <id>.png: the obj's texture is the frame, the preview a picture of the model.
+      if (std::find(o.formats.begin(), o.formats.end(), "obj") != o.formats.end() &&
+          std::find(o.formats.begin(), o.formats.end(), preview_format) != o.formats.end())
+        r.fail(&item, p + "formats",
+               "\"obj\" and \"png\" cannot be listed together: both write <id>.png (the "
+               "obj's texture, the preview)");
     }
   }
+  o.preview_size = read_preview_size(r, t, o.preview_size);
 }
 
 }  // namespace

@@ -35,10 +35,16 @@ struct SourceConfig {
   LibcameraOptions libcamera;  // kind = "libcamera"
 };
 
+// output.formats names the model formats (model_formats(): "om", "ply", "obj", "stl", "glb") and
+// this one, which is no model: <id>.png, a picture of the model (the render code's three-quarter
+// view, in its colours) for a kiosk screen without a 3D viewer.
+inline constexpr std::string_view preview_format = "png";
+
 struct OutputConfig {
   std::filesystem::path spool = "/var/spool/shadescan";
   std::vector<std::string> formats = {"om"};
-  int keep = 1000;  // records kept in out/; 0 = unlimited
+  int keep = 1000;                  // records kept in out/; 0 = unlimited
+  cv::Size preview_size{480, 360};  // of the "png" preview
 };
 
 struct Config {

@@ -6,7 +6,7 @@ shadescan_library(shadescan_daemon
           record.cpp signals.cpp spool.cpp status.cpp worker_pool.cpp
   PUBLIC shadescan_config shadescan_capture shadescan_models shadescan_pipeline shadescan_base
          nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 PkgConfig::SYSTEMD)
+  PRIVATE shadescan_render shadescan_images CLI11::CLI11 PkgConfig::SYSTEMD)
 # OFF builds the daemon without live cameras (kind = "v4l2"/"libcamera" is then a config error).
 option(SHADESCAN_DAEMON_CAMERA "link capture/camera into shadescand when it exists" ON)
 if(TARGET shadescan_camera AND SHADESCAN_DAEMON_CAMERA)

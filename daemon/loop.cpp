@@ -153,6 +153,7 @@ class Loop {
     // staged for out/ by the worker.
     job.spool = d_.spool.get();
     job.formats = d_.config.output.formats;
+    job.preview_size = d_.config.output.preview_size;
     InFlight& f = in_flight_[order];
     f.frame.origin = frame.origin;  // what the source needs to retire it, not the pixels
     f.frame.sequence = frame.sequence;
@@ -283,7 +284,7 @@ class Loop {
         f.staged.reset();  // a failed commit is retried by publishing again
         d_.spool->commit(std::move(staged));
       } else {
-        d_.spool->publish(r, d_.config.output.formats, f.frame.bgr);
+        d_.spool->publish(r, d_.config.output.formats, f.frame.bgr, d_.config.output.preview_size);
       }
       d_.spool->retain(d_.config.output.keep);
     } catch (const Error& e) {

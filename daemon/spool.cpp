@@ -14,6 +14,8 @@
 #include "base/text.hpp"
 #include "daemon/record.hpp"
 #include "io/model_files.hpp"
+#include "io/png_file.hpp"
+#include "render/render.hpp"
 
 namespace shadescan {
 namespace {
@@ -115,7 +117,12 @@ void StagedPublish::discard() noexcept {
 }
 
 StagedPublish Spool::stage(const FrameResult& result, const std::vector<std::string>& formats,
-                           const cv::Mat& texture) const {
+                           const cv::Mat& texture, cv::Size preview_size) const {
+  const auto listed = [&](std::string_view f) {
+    return std::find(formats.begin(), formats.end(), f) != formats.end();
+  };
+  if (listed("obj") && listed(preview_format))
+    throw Error(ErrorKind::usage, "\"obj\" and \"png\" both write <id>.png");
   StagedPublish staged;
   staged.id_ = result.id;
   staged.dir_ = tmp() / (result.id + "." + std::to_string(next_stage_++));
@@ -126,6 +133,16 @@ StagedPublish Spool::stage(const FrameResult& result, const std::vector<std::str
                                      (ec ? ec.message() : std::string("it exists")));
     if (result.model) {
       for (const std::string& format : formats) {
+        if (format == preview_format) {
+          // Fsynced as write_model does, so that a published preview is whole after a power loss.
+          const fs::path preview = staged.dir_ / (result.id + ".png");
+          const std::string png =
+              encode_png(render::render_model(*result.model, render::View::iso, preview_size),
+                         PngEffort::fast);
+          write_file(preview, std::string_view(png), /*durable=*/true);
+          staged.files_.push_back(preview);
+          continue;
+        }
         for (fs::path& f : write_model(*result.model, staged.dir_, result.id, format, texture))
           staged.files_.push_back(std::move(f));
       }
@@ -180,8 +197,8 @@ void Spool::commit(StagedPublish staged) {
 }
 
 void Spool::publish(const FrameResult& result, const std::vector<std::string>& formats,
-                    const cv::Mat& texture) {
-  commit(stage(result, formats, texture));
+                    const cv::Mat& texture, cv::Size preview_size) {
+  commit(stage(result, formats, texture, preview_size));
 }
 
 std::string Spool::write_failure(const std::string& name, const FrameResult& result) {

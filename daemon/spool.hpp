@@ -1,6 +1,7 @@
 #pragma once
 // The spool protocol, the daemon's only interface to its consumers (README-daemon.md):
-//   out/<id>.<format>  model files, complete before their record appears
+//   out/<id>.<format>  model files (and <id>.png, the preview), complete before their record
+//                      appears
 //   out/<id>.json      the record, renamed into out/ last: its presence means the model is complete
 //   failed/<name>      a quarantined watch input, failed/<name>.json saying why (<name>~N when
 //                      the name is taken: nothing in failed/ is ever replaced)
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "config/config.hpp"
 #include "daemon/frame_result.hpp"
 
 namespace shadescan {
@@ -56,16 +58,19 @@ class Spool {
   std::filesystem::path done() const { return root_ / "done"; }
 
   // Writes one file per format of result.model (none for a failed frame: a failure record) and
-  // the record, with "files" added, into a folder of tmp/. Safe to call from several threads at
-  // once. Throws Error(io), leaving nothing behind.
+  // the record, with "files" added, into a folder of tmp/: a model file per model format, and
+  // for "png" (preview_format) <id>.png, the model drawn from three-quarters (render's iso
+  // view) at `preview_size`. Safe to call from several threads at once. Throws Error(io),
+  // leaving nothing behind; Error(usage) for an unknown format, or "obj" with "png".
   StagedPublish stage(const FrameResult& result, const std::vector<std::string>& formats,
-                      const cv::Mat& texture) const;
+                      const cv::Mat& texture,
+                      cv::Size preview_size = OutputConfig{}.preview_size) const;
   // Moves a staged publish into out/<id>.*, the record last. Publishing an ID again replaces it.
   // Throws Error(io) on any failure, leaving no file of this ID in out/.
   void commit(StagedPublish staged);
   // stage, then commit.
   void publish(const FrameResult& result, const std::vector<std::string>& formats,
-               const cv::Mat& texture);
+               const cv::Mat& texture, cv::Size preview_size = OutputConfig{}.preview_size);
 
   // failed/<as>.json, atomically, and returns <as>: `name` (cut to 240 bytes), or name~N when
   // failed/ already holds that name or its record. The record's "input" is the full name.

@@ -36,7 +36,8 @@ void WorkerPool::work(const std::shared_ptr<Shared>& shared) {
     finished.result = process_frame(job.frame, job.params, job.id, job.background);
     if (job.spool) {
       try {
-        finished.staged = job.spool->stage(finished.result, job.formats, job.frame.bgr);
+        finished.staged =
+            job.spool->stage(finished.result, job.formats, job.frame.bgr, job.preview_size);
       } catch (const std::exception&) {
         // A full disk, say: the daemon's thread publishes it again, and reports the error then.
       }

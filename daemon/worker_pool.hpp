@@ -32,6 +32,7 @@ struct Job {
   // outlives every job: a reload that replaces it waits until none is in flight).
   const Spool* spool = nullptr;
   std::vector<std::string> formats;
+  cv::Size preview_size;  // output.preview_size, for "png"
 };
 
 struct Finished {

@@ -1,6 +1,7 @@
-// Model writers and readers. OpenMesh serialises .om, .ply and .stl into memory and we write the
-// bytes ourselves: that way every failure (EACCES, ENOSPC, ...) carries its errno, and OpenMesh
-// never leaves a half-written file of its own behind. .obj is written by hand (see obj_text).
+// Model writers and readers. OpenMesh serialises .om, .ply and .stl into memory, tinygltf .glb
+// (glb_file.hpp), and we write the bytes ourselves: that way every failure (EACCES, ENOSPC, ...)
+// carries its errno, and no library leaves a half-written file of its own behind. .obj is
+// written by hand (see obj_text).
 
 #include "io/model_files.hpp"
 
@@ -38,6 +39,7 @@
 #include "base/files.hpp"
 #include "base/owned_fd.hpp"
 #include "base/text.hpp"
+#include "io/glb_file.hpp"
 #include "io/model_transfer.hpp"
 #include "io/ply_header.hpp"
 #include "io/png_file.hpp"
@@ -198,7 +200,7 @@ bool is_model_format(std::string_view f) {
 }  // namespace
 
 const std::vector<std::string>& model_formats() {
-  static const std::vector<std::string> formats{"om", "ply", "obj", "stl"};
+  static const std::vector<std::string> formats{"om", "ply", "obj", "stl", "glb"};
   return formats;
 }
 
@@ -206,7 +208,7 @@ std::string format_of(const fs::path& path) {
   std::string ext = lowercase_extension(path);
   if (!is_model_format(ext))
     throw Error(ErrorKind::usage,
-                "unknown model format of " + path.string() + ": use .om, .ply, .obj or .stl");
+                "unknown model format of " + path.string() + ": use .om, .ply, .obj, .stl or .glb");
   return ext;
 }
 
@@ -227,6 +229,8 @@ std::vector<fs::path> write_model(const Model& model, const fs::path& dir, const
   } else if (fmt == "stl") {
     // Facet normals come from the geometry: STL has no use for our vertex attributes.
     write_owned(written, model_path, serialise(model, fmt, Options::Binary), durable);
+  } else if (fmt == "glb") {
+    write_owned(written, model_path, glb_bytes(model, stem), durable);
   } else {
     const std::string png = png_bytes(texture);  // before any file exists: nothing to undo
     write_owned(written, model_path, obj_text(model, stem), durable);
@@ -314,6 +318,10 @@ Model read_model(const fs::path& path) {
   const std::string ext = lowercase_extension(path);
   if (!is_model_format(ext))
     throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": not a model file");
+  if (ext == "glb")
+    throw Error(ErrorKind::bad_input, "cannot read " + path.string() +
+                                          ": .glb is written for viewers, not read back; use the "
+                                          ".om or .ply of the same model");
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
     throw Error(ErrorKind::bad_input,

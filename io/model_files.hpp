@@ -1,5 +1,5 @@
 #pragma once
-// Writing and reading models. Formats are chosen by name: "om", "ply", "obj", "stl".
+// Writing and reading models. Formats are chosen by name: "om", "ply", "obj", "stl", "glb".
 
 #include <filesystem>
 #include <opencv2/core.hpp>
@@ -17,7 +17,8 @@ const std::vector<std::string>& model_formats();
 std::string format_of(const std::filesystem::path& path);
 
 // Writes `dir/stem.format`: .om binary with vertex colours, texcoords and normals; .ply binary
-// with colours; .obj with `stem.mtl` and the texture `stem.png` (from `texture`, BGR); .stl binary.
+// with colours; .obj with `stem.mtl` and the texture `stem.png` (from `texture`, BGR); .stl
+// binary; .glb binary glTF 2.0 with colours, normals and texcoords (glb_file.hpp: its axes).
 // Returns every file written, the model file first. Nothing is printed on stderr. Files are
 // written in place, fsynced when `durable` (the daemon's spool promises that a published model
 // survives a power loss; a command-line run, like cp, does not): callers that publish
@@ -27,8 +28,8 @@ std::vector<std::filesystem::path> write_model(const Model& model, const std::fi
                                                const std::string& stem, std::string_view format,
                                                const cv::Mat& texture, bool durable = true);
 
-// Reads a model written by write_model (.om, .ply with what they hold; .obj and .stl positions).
-// Throws Error(bad_input) when the file cannot be read.
+// Reads a model written by write_model (.om, .ply with what they hold; .obj and .stl positions;
+// not .glb). Throws Error(bad_input) when the file cannot be read.
 Model read_model(const std::filesystem::path& path);
 
 }  // namespace shadescan

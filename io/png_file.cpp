@@ -23,6 +23,7 @@ struct PngWrite {
   png_uint_32 width = 0;
   png_uint_32 height = 0;
   int color_type = 0;
+  PngEffort effort = PngEffort::small;
 };
 
 void on_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
@@ -44,9 +45,14 @@ bool write_png_rows(PngWrite& w) {
   png_set_write_fn(w.png, &w, on_write, on_flush);
   png_set_IHDR(w.png, w.info, w.width, w.height, 8, w.color_type, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // Renders and previews are written per frame: zlib level 3 is a third of the time of 6 for a
-  // few percent more bytes.
-  png_set_compression_level(w.png, 3);
+  // Renders are written per frame: zlib level 3 is a third of the time of 6 for a few percent
+  // more bytes. A preview goes faster still: one filter instead of trying all five on every row.
+  if (w.effort == PngEffort::fast) {
+    png_set_compression_level(w.png, 1);
+    png_set_filter(w.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  } else {
+    png_set_compression_level(w.png, 3);
+  }
   png_write_info(w.png, w.info);
   if (w.color_type != PNG_COLOR_TYPE_GRAY) png_set_bgr(w.png);
   png_write_image(w.png, w.rows);
@@ -56,7 +62,7 @@ bool write_png_rows(PngWrite& w) {
 
 }  // namespace
 
-std::string encode_png(const cv::Mat& image) {
+std::string encode_png(const cv::Mat& image, PngEffort effort) {
   int color_type = 0;
   if (image.type() == CV_8UC3) {
     color_type = PNG_COLOR_TYPE_RGB;
@@ -78,6 +84,7 @@ std::string encode_png(const cv::Mat& image) {
   w.width = static_cast<png_uint_32>(image.cols);
   w.height = static_cast<png_uint_32>(image.rows);
   w.color_type = color_type;
+  w.effort = effort;
   w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, on_error, on_warning);
   if (w.png) w.info = png_create_info_struct(w.png);
   const bool ok = w.info && write_png_rows(w);

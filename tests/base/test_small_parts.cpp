@@ -17,6 +17,15 @@ TEST(Text, JoinLowercaseExtension) {
   EXPECT_EQ(lowercase("MiXeD"), "mixed");
 }
 
+TEST(Text, ParseSizeTakesWidthXHeightAndNothingElse) {
+  EXPECT_EQ(parse_size("480x360"), (std::pair{480, 360}));
+  EXPECT_EQ(parse_size("1x8192"), (std::pair{1, 8192}));
+  for (const char* bad : {"", "x", "480", "480x", "x360", "0x360", "480x0", "-480x360", "480x-360",
+                          "+480x360", "480 x 360", " 480x360", "480x360 ", "480X360", "480x360x2",
+                          "4.5x360", "480x360px", "99999999999x360"})
+    EXPECT_EQ(parse_size(bad), std::nullopt) << bad;
+}
+
 // Issue 11 (log injection): a newline and "<0>" in an inbox name must not start a log line.
 TEST(Text, PrintableEscapesControlBytesAndInvalidUtf8) {
   EXPECT_EQ(printable("plain name.png"), "plain name.png");

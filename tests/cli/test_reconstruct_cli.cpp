@@ -51,7 +51,7 @@ class ReconstructCli : public ::testing::Test {
 };
 
 TEST_F(ReconstructCli, WritesEveryFormat) {
-  for (const std::string ext : {"om", "ply", "stl"}) {
+  for (const std::string ext : {"om", "ply", "stl", "glb"}) {
     const auto out = dir_ / ("model." + ext);
     const auto r = run_shadescan({"reconstruct", image_.string(), "-o", out.string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -60,8 +60,8 @@ TEST_F(ReconstructCli, WritesEveryFormat) {
   }
   const auto r = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "m.obj").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(outputs(), (std::vector<std::string>{"m.mtl", "m.obj", "m.png", "model.om", "model.ply",
-                                                 "model.stl"}));
+  EXPECT_EQ(outputs(), (std::vector<std::string>{"m.mtl", "m.obj", "m.png", "model.glb", "model.om",
+                                                 "model.ply", "model.stl"}));
 }
 
 TEST_F(ReconstructCli, OmModelMatchesTheJsonSummary) {
@@ -132,6 +132,8 @@ TEST_F(ReconstructCli, UsageErrorsExitTwo) {
   expect_fails_with(2, {"reconstruct", image_.string(), "-o", out, "--set", "grid_step=0"});
   expect_fails_with(2, {"reconstruct", image_.string(), "-o", out, "--set", "bogus=1"});
   expect_fails_with(2, {"reconstruct", image_.string(), "-o", (dir_ / "m.xyz").string()});
+  // A picture is not a model: previews are the daemon's "png" and `shadescan render`.
+  expect_fails_with(2, {"reconstruct", image_.string(), "-o", (dir_ / "m.png").string()});
   expect_fails_with(2, {"frobnicate"});
 }
 

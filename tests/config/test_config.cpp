@@ -30,8 +30,23 @@ TEST(Config, DocumentedDefaultFileGivesTheDefaults) {
   EXPECT_EQ(c.output.spool, "/var/spool/shadescan");
   EXPECT_EQ(c.output.formats, std::vector<std::string>{"om"});
   EXPECT_EQ(c.output.keep, 1000);
+  EXPECT_EQ(c.output.preview_size, cv::Size(480, 360));
+  EXPECT_EQ(d.output.preview_size, cv::Size(480, 360));
   EXPECT_EQ(describe(c.pipeline), describe(Params{}));
   EXPECT_EQ(inbox_path(c), "/var/spool/shadescan/inbox");
+}
+
+// Issue 13: "glb" and "png" (the preview) are formats of the spool; preview_size its size.
+TEST(Config, GlbPngAndThePreviewSize) {
+  const Config c = parse_config(
+      "[output]\nformats = [\"ply\", \"glb\", \"png\"]\npreview_size = \"640x480\"\n", "t.toml");
+  EXPECT_EQ(c.output.formats, (std::vector<std::string>{"ply", "glb", "png"}));
+  EXPECT_EQ(c.output.preview_size, cv::Size(640, 480));
+  EXPECT_EQ(parse_config("[output]\npreview_size = \"16x8192\"\n", "t.toml").output.preview_size,
+            cv::Size(16, 8192));
+  // The obj's texture is <id>.png only when the preview is not asked for.
+  EXPECT_EQ(parse_config("[output]\nformats = [\"obj\", \"glb\"]\n", "t.toml").output.formats,
+            (std::vector<std::string>{"obj", "glb"}));
 }
 
 // The [pipeline] keys are documented commented out, so that the file never overrides a default
@@ -217,6 +232,27 @@ INSTANTIATE_TEST_SUITE_P(
                     BadCase{"[sauce]\nkind = \"watch\"\n", "sauce: unknown table"},
                     BadCase{"source = 3\n", "source"},
                     BadCase{"[source]\nkind = \"watch\"\n\nfps = = 3\n", "cfg.toml:4"}));
+
+// Issue 13: the preview and glTF are known names, nothing else is; the preview's size is WxH.
+INSTANTIATE_TEST_SUITE_P(
+    OutputFormats, BadConfig,
+    testing::Values(
+        BadCase{"[output]\nformats = [\"om\", \"jpg\"]\n", "cfg.toml:2: output.formats"},
+        BadCase{"[output]\nformats = [\"PNG\"]\n", "cfg.toml:2: output.formats"},
+        BadCase{"[output]\nformats = [\"png\", \"png\"]\n", "output.formats"},
+        BadCase{"[output]\nformats = [\"ply\",\n  \"obj\",\n  \"png\"]\n",
+                "cfg.toml:4: output.formats: \"obj\" and \"png\""},
+        BadCase{"[output]\n\npreview_size = \"0x360\"\n", "cfg.toml:3: output.preview_size"},
+        BadCase{"[output]\npreview_size = \"480x0\"\n", "cfg.toml:2: output.preview_size"},
+        BadCase{"[output]\npreview_size = \"-480x360\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = \"480\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = \"480 x 360\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = \"480x360px\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = \"15x360\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = \"8193x360\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = \"480x100000\"\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = 480\n", "output.preview_size"},
+        BadCase{"[output]\npreview_size = [480, 360]\n", "output.preview_size"}));
 
 TEST(Config, ErrorsCarryTheLine) {
   try {

@@ -2,6 +2,8 @@
 // SIGTERM mid-stream, SIGHUP reload, bad configuration. Every wait is bounded.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <set>
 #include <sstream>
 
@@ -348,6 +350,114 @@ TEST(Shadescand, BadConfigurationExitsTwoNamingTheKey) {
   DaemonProcess missing(dir / "no-such.toml", dir / "log");
   EXPECT_EQ(missing.wait(10s), 2);
   EXPECT_NE(missing.log().find("no-such.toml"), std::string::npos);
+}
+
+// Issue 13: "png" publishes a picture of each model for a kiosk screen, "glb" a binary glTF,
+// both staged, fsynced and listed in the record like the model files. On the bundled replay.
+TEST(Shadescand, ReplayWithPngAndGlbPublishesAPreviewAndAGltfPerFrame) {
+  TempDir dir;
+  const fs::path frames = source_dir() / "samples" / "replay";
+  const std::size_t n = names(frames, ".png").size();
+  ASSERT_EQ(n, 12u);
+  write_text(dir / "cfg.toml", "[source]\nkind = \"replay\"\npath = \"" + frames.string() +
+                                   "\"\nfps = 0\n[output]\nspool = \"" + (dir / "spool").string() +
+                                   "\"\nformats = [\"ply\", \"png\", \"glb\"]\nkeep = 0\n");
+  DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+  ASSERT_EQ(daemon.wait(120s), 0) << daemon.log();
+  const fs::path out = dir / "spool" / "out";
+  const std::vector<std::string> records = names(out, ".json");
+  ASSERT_EQ(records.size(), n) << daemon.log();
+  EXPECT_EQ(names(out).size(), 4 * n);  // record, .ply, .png, .glb: nothing else
+  expect_complete(out);
+  EXPECT_TRUE(names(dir / "spool" / "tmp").empty());
+  for (const std::string& name : records) {
+    const nlohmann::json r = read_json(out / name);
+    ASSERT_TRUE(r["ok"].get<bool>()) << name;
+    const std::string id = r["id"];
+    EXPECT_EQ(r["files"], nlohmann::json::array({id + ".ply", id + ".png", id + ".glb"}));
+
+    // The preview: output.preview_size's default, the object drawn over much of it in the
+    // frame's colours: the replay's sphere-plate (frames 0-5) is blue, the lettered dome red
+    // with yellow letters.
+    const cv::Mat png = cv::imread((out / (id + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(png.empty()) << id << ".png does not decode";
+    EXPECT_EQ(png.cols, 480);
+    EXPECT_EQ(png.rows, 360);
+    ASSERT_EQ(png.type(), CV_8UC3);
+    const cv::Vec3b backdrop(235, 235, 235);  // render's ground
+    std::set<std::uint32_t> colours;
+    int object = 0, blue = 0, red = 0, yellow = 0;
+    for (int y = 0; y < png.rows; ++y) {
+      for (int x = 0; x < png.cols; ++x) {
+        const cv::Vec3b c = png.at<cv::Vec3b>(y, x);  // BGR
+        colours.insert(static_cast<std::uint32_t>(c[0] << 16 | c[1] << 8 | c[2]));
+        if (c == backdrop) continue;
+        ++object;
+        const int b = c[0], g = c[1], rd = c[2];
+        if (b > rd + 40 && b > g) ++blue;
+        if (rd > g + 40 && rd > b + 40) ++red;
+        if (rd > 80 && g > 80 && b + 40 < std::min(rd, g)) ++yellow;
+      }
+    }
+    EXPECT_GT(colours.size(), 50u) << id << ": a shaded object has many colours";
+    EXPECT_GT(object, png.rows * png.cols / 5) << id;
+    for (int dy = -4; dy <= 4; ++dy) {
+      for (int dx = -4; dx <= 4; ++dx)
+        EXPECT_NE(png.at<cv::Vec3b>(180 + dy, 240 + dx), backdrop) << id << " centre";
+    }
+    if (r["frame"].get<int>() < 6) {
+      EXPECT_GT(blue, object * 9 / 10) << id;
+    } else {
+      EXPECT_GT(red, object / 2) << id;
+      EXPECT_GT(yellow, object / 50) << id;
+    }
+
+    // The .glb: a whole glTF 2.0 container whose mesh is the record's.
+    const std::string glb = read_file(out / (id + ".glb"));
+    ASSERT_GE(glb.size(), 20u);
+    EXPECT_EQ(glb.substr(0, 4), "glTF");
+    std::uint32_t word[5] = {};
+    std::memcpy(word, glb.data(), sizeof word);
+    EXPECT_EQ(word[1], 2u);           // version
+    EXPECT_EQ(word[2], glb.size());   // length
+    EXPECT_EQ(word[4], 0x4E4F534Au);  // "JSON"
+    ASSERT_LE(20 + std::size_t{word[3]}, glb.size());
+    const nlohmann::json gltf = nlohmann::json::parse(glb.substr(20, word[3]));
+    const nlohmann::json& primitive = gltf["meshes"][0]["primitives"][0];
+    const auto count = [&](const nlohmann::json& accessor) {
+      return gltf["accessors"][accessor.get<std::size_t>()]["count"].get<int>();
+    };
+    for (const char* attribute : {"POSITION", "NORMAL", "COLOR_0", "TEXCOORD_0"}) {
+      ASSERT_TRUE(primitive["attributes"].contains(attribute)) << attribute;
+      EXPECT_EQ(count(primitive["attributes"][attribute]), r["vertices"].get<int>()) << attribute;
+    }
+    EXPECT_EQ(count(primitive["indices"]), 3 * r["faces"].get<int>());
+  }
+}
+
+// output.formats and output.preview_size are refused at start like every key: exit 2, and the
+// message names the file, the line and the key.
+TEST(Shadescand, BadFormatOrPreviewSizeExitsTwoNamingFileLineAndKey) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"formats = [\"om\", \"jpg\"]", "output.formats"},
+      {"formats = [\"obj\", \"png\"]", "output.formats"},
+      {"preview_size = \"0x360\"", "output.preview_size"},
+      {"preview_size = \"-480x360\"", "output.preview_size"},
+      {"preview_size = \"480\"", "output.preview_size"},
+      {"preview_size = \"480x9000\"", "output.preview_size"},
+      {"preview_size = 480", "output.preview_size"},
+  };
+  for (const auto& [line, key] : cases) {
+    write_text(dir / "cfg.toml", "[source]\nkind = \"watch\"\n\n[output]\n" + line + "\n");
+    DaemonProcess daemon(dir / "cfg.toml", dir / "log");
+    const std::optional<int> code = daemon.wait(10s);
+    ASSERT_TRUE(code) << line;
+    EXPECT_EQ(*code, 2) << line;
+    const std::string where = (dir / "cfg.toml").string() + ":5: " + key + ": ";
+    EXPECT_NE(daemon.log().find(where), std::string::npos) << where << " in " << daemon.log();
+    fs::remove(dir / "log");
+  }
 }
 
 TEST(Shadescand, HelpAndCheckConfig) {

@@ -66,6 +66,63 @@ TEST(Spool, PublishWritesEveryFormatThenTheRecordNamingThem) {
   EXPECT_GT(std::filesystem::file_size(spool.out() / "20260101T000000_000001-a.om"), 1000u);
 }
 
+// Issue 13: "png" is <id>.png, the model drawn from three-quarters at the preview size, and
+// "glb" a binary glTF; both are listed in the record like the model files.
+TEST(Spool, PublishWritesThePreviewAndTheGlbListedInTheRecord) {
+  TempDir dir;
+  Spool spool(dir / "spool");
+  const Model model = disc_model();
+  spool.publish(result("20260101T000000_000001-a", &model), {"png", "glb"}, test::disc_image(1),
+                {200, 150});
+  EXPECT_EQ(names(spool.out()), (std::vector<std::string>{"20260101T000000_000001-a.glb",
+                                                          "20260101T000000_000001-a.json",
+                                                          "20260101T000000_000001-a.png"}));
+  const nlohmann::json record = test::read_json(spool.out() / "20260101T000000_000001-a.json");
+  EXPECT_EQ(record["files"], nlohmann::json::array(
+                                 {"20260101T000000_000001-a.png", "20260101T000000_000001-a.glb"}));
+  const cv::Mat png = cv::imread((spool.out() / "20260101T000000_000001-a.png").string());
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.size(), cv::Size(200, 150));
+  cv::Mat grey;
+  cv::cvtColor(png, grey, cv::COLOR_BGR2GRAY);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(grey, &lo, &hi);
+  EXPECT_GT(hi - lo, 50) << "the preview shows the disc, not a blank picture";
+  EXPECT_EQ(test::read_file(spool.out() / "20260101T000000_000001-a.glb").substr(0, 4), "glTF");
+  EXPECT_TRUE(names(spool.tmp()).empty());
+}
+
+TEST(Spool, RetentionRemovesPreviewsAndGlbsWithTheirRecords) {
+  TempDir dir;
+  Spool spool(dir / "spool");
+  const Model model = disc_model();
+  for (const char* id : {"20260101-a", "20260102-b", "20260103-c"})
+    spool.publish(result(id, &model), {"ply", "png", "glb"}, {});
+  spool.retain(1);
+  EXPECT_EQ(names(spool.out()), (std::vector<std::string>{"20260103-c.glb", "20260103-c.json",
+                                                          "20260103-c.ply", "20260103-c.png"}));
+  // A restart finds the same: every file of the record kept, and none of the others.
+  const Spool again(dir / "spool");
+  EXPECT_EQ(again.records(), 1u);
+  EXPECT_EQ(names(again.out()).size(), 4u);
+}
+
+// The obj's texture and the preview are both <id>.png: the configuration refuses the pair, and
+// so does the spool, before it writes anything.
+TEST(Spool, ObjWithPngIsRefusedAndNothingIsWritten) {
+  TempDir dir;
+  Spool spool(dir / "spool");
+  const Model model = disc_model();
+  try {
+    spool.publish(result("id-1", &model), {"obj", "png"}, test::disc_image(1));
+    ADD_FAILURE() << "obj with png was published";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::usage);
+  }
+  EXPECT_TRUE(names(spool.out()).empty());
+  EXPECT_TRUE(names(spool.tmp()).empty());
+}
+
 TEST(Spool, PublishingAnIdAgainReplacesIt) {
   TempDir dir;
   Spool spool(dir / "spool");

@@ -19,6 +19,7 @@
 
 #include "base/error.hpp"
 #include "io/image_decode.hpp"
+#include "io/png_file.hpp"
 #include "support/error_kind.hpp"
 
 namespace shadescan {
@@ -253,6 +254,23 @@ TEST(DecodeImage, PngPixelsRoundTrip) {
   const cv::Mat in = gradient();
   const cv::Mat out = decode_image(encode(".png", in), limit);
   EXPECT_EQ(cv::norm(in, out, cv::NORM_INF), 0.0);
+}
+
+// Both efforts of the project's own encoder are lossless, grey, BGR and BGRA alike (the fast one
+// writes the daemon's previews).
+TEST(EncodePng, BothEffortsRoundTripThePixels) {
+  cv::Mat grey;
+  cv::cvtColor(gradient(), grey, cv::COLOR_BGR2GRAY);
+  for (const cv::Mat& in : {gradient(), gradient(CV_8UC4), grey}) {
+    for (const PngEffort effort : {PngEffort::small, PngEffort::fast}) {
+      const std::string png = encode_png(in, effort);
+      const cv::Mat out = cv::imdecode(
+          cv::Mat(1, static_cast<int>(png.size()), CV_8U, const_cast<char*>(png.data())),
+          cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(out.type(), in.type());
+      EXPECT_EQ(cv::norm(in, out, cv::NORM_INF), 0.0) << in.channels();
+    }
+  }
 }
 
 TEST_F(ImageFile, LoadImageReadsAFile) {

@@ -116,12 +116,13 @@ TEST(ModelRead, DamagedFilesOpenMeshCannotReadSafelyAreBadInput) {
 }
 
 TEST(ModelFormats, ListAndExtensions) {
-  EXPECT_EQ(model_formats(), (std::vector<std::string>{"om", "ply", "obj", "stl"}));
+  EXPECT_EQ(model_formats(), (std::vector<std::string>{"om", "ply", "obj", "stl", "glb"}));
   EXPECT_EQ(format_of("out/a.PLY"), "ply");
   EXPECT_EQ(format_of("m.om"), "om");
   EXPECT_EQ(format_of("/x/y.Obj"), "obj");
   EXPECT_EQ(format_of("s.stl"), "stl");
-  for (const char* bad : {"model.txt", "model", "dir.om/", "a.om.gz"}) {
+  EXPECT_EQ(format_of("w.GLB"), "glb");
+  for (const char* bad : {"model.txt", "model", "dir.om/", "a.om.gz", "a.gltf", "a.png"}) {
     std::string msg;
     EXPECT_EQ(test::thrown_kind([&] { format_of(bad); }, &msg), ErrorKind::usage) << bad;
     EXPECT_NE(msg.find(bad), std::string::npos) << msg;
@@ -139,7 +140,7 @@ TEST_F(ModelIo, EachFormatWritesNonEmptyFilesModelFirst) {
     }
     EXPECT_EQ(files.size(), f == "obj" ? 3u : 1u) << f;
   }
-  EXPECT_EQ(files_in_dir().size(), 6u);  // om, ply, stl, obj + mtl + png
+  EXPECT_EQ(files_in_dir().size(), 7u);  // om, ply, stl, glb, obj + mtl + png
 }
 
 TEST_F(ModelIo, OmRoundTripKeepsEverything) {
@@ -212,7 +213,7 @@ TEST_F(ModelIo, StderrStaysEmpty) {
     for (const std::string& f : model_formats()) {
       const std::string stem = round == 0 ? "first" : "second";
       write_model(model, dir, stem, f, texture());
-      read_model(dir / (stem + "." + f));
+      if (f != "glb") read_model(dir / (stem + "." + f));  // written, never read (test_glb_file)
     }
   }
   EXPECT_EQ(err.text(), "");
