@@ -23,6 +23,18 @@ std::string default_file() {
   return s.str();
 }
 
+// The message of a configuration parse_config refuses (a test failure if it accepts it).
+std::string refused(const std::string& text) {
+  try {
+    parse_config(text, "k.toml");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::config);
+    return std::string(e.what());
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return std::string();
+}
+
 TEST(Config, DocumentedDefaultFileGivesTheDefaults) {
   const std::string text = default_file();
   ASSERT_FALSE(text.empty());
@@ -78,16 +90,6 @@ TEST(Config, MetricsFollowsTheSpoolAndIsProbedWhenSet) {
   EXPECT_NO_THROW(parse_config(with("/nonexistent/m.prom"), "k.toml", false));
 
   fs::create_directory(dir / "folder");
-  const auto refused = [](const std::string& text) {
-    try {
-      parse_config(text, "k.toml");
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::config);
-      return std::string(e.what());
-    }
-    ADD_FAILURE() << "accepted: " << text;
-    return std::string();
-  };
   for (const auto& [metrics, why] : {
            std::pair{std::string("/nonexistent/m.prom"), "cannot create a file in /nonexistent"},
            std::pair{(dir / "new-spool" / "m.prom").string(), "new-spool: No such file"},
@@ -146,16 +148,6 @@ TEST(Config, BackgroundIsReadAtStartAndRefusedNamingTheKey) {
   const Config c = parse_config("[pipeline]\nbackground = \"" + good + "\"\n", "k.toml");
   ASSERT_EQ(c.background.size(), cv::Size(640, 480));
   EXPECT_EQ(c.background.at<cv::Vec3b>(0, 0), cv::Vec3b(200, 210, 220));
-  const auto refused = [](const std::string& text) {
-    try {
-      parse_config(text, "k.toml");
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::config);
-      return std::string(e.what());
-    }
-    ADD_FAILURE() << "accepted: " << text;
-    return std::string();
-  };
   const std::string missing = refused("[pipeline]\nbackground = \"/nonexistent/bg.png\"\n");
   EXPECT_NE(missing.find("k.toml:2: pipeline.background"), std::string::npos) << missing;
   EXPECT_NE(missing.find("/nonexistent/bg.png"), std::string::npos) << missing;
