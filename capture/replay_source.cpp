@@ -36,7 +36,8 @@ std::vector<fs::path> replay_images(const fs::path& dir) {
   }
   if (ec) bad_path(dir, ec.message());
   std::sort(files.begin(), files.end());
-  if (files.empty()) bad_path(dir, "no image files (.png, .jpg, .jpeg, .webp; .bmp, .pnm, .tif are refused) in it");
+  if (files.empty())
+    bad_path(dir, "no image files (.png, .jpg, .jpeg, .webp; .bmp, .pnm, .tif are refused) in it");
   return files;
 }
 
