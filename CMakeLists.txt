@@ -81,12 +81,19 @@ function(shadescan_library name)
 endfunction()
 
 enable_testing()
+# OFF builds only what is installed (the Debian package's build with DEB_BUILD_OPTIONS=nocheck):
+# no tests/, no bench/, and neither GoogleTest nor Google Benchmark is needed.
+option(BUILD_TESTING "build the tests (tests/) and the benchmark (bench/)" ON)
 
 # Each folder owns its CMakeLists.txt, in the order of the layers; man/ (the manual pages) before
 # tests/, which checks them.
-foreach(dir base pipeline io capture config daemon synth eval render cli man tests bench)
+foreach(dir base pipeline io capture config daemon synth eval render cli man)
   add_subdirectory(${dir})
 endforeach()
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+  add_subdirectory(bench)
+endif()
 # libFuzzer targets (tests/fuzz, scripts/fuzz): clang only, with -DSHADESCAN_SANITIZE.
 option(SHADESCAN_FUZZ "build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 if(SHADESCAN_FUZZ)

@@ -33,7 +33,12 @@ install(TARGETS shadescand RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
 install(TARGETS shadescand_module LIBRARY DESTINATION lib/shadescan)  # base/module.hpp
 install(FILES ${PROJECT_SOURCE_DIR}/config/shadescan.toml
   DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/shadescan)
-install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescand.service DESTINATION lib/systemd/system)
+# Relative to the prefix, or absolute: Debian 12 packages keep units in /lib/systemd/system, the
+# only folder its debhelper (13.11) enables and starts units from (debian/rules sets it).
+set(SHADESCAN_SYSTEMD_UNIT_DIR lib/systemd/system CACHE STRING
+  "where the systemd unit is installed (relative to the prefix, or absolute)")
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescand.service
+  DESTINATION ${SHADESCAN_SYSTEMD_UNIT_DIR})
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescan.sysusers.conf DESTINATION lib/sysusers.d
   RENAME shadescan.conf)
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/shadescan.tmpfiles.conf DESTINATION lib/tmpfiles.d
