@@ -85,14 +85,15 @@ endfunction()
 enable_testing()
 # OFF builds only what is installed (the Debian package's build with DEB_BUILD_OPTIONS=nocheck):
 # no tests/, no bench/, and neither GoogleTest nor Google Benchmark is needed.
-option(BUILD_TESTING "build the tests (tests/) and the benchmark (bench/)" ON)
+# Not BUILD_TESTING: CGAL's package configuration (found above) declares that one, OFF.
+option(SHADESCAN_BUILD_TESTS "build the tests (tests/) and the benchmark (bench/)" ON)
 
 # Each folder owns its CMakeLists.txt, in the order of the layers; man/ (the manual pages) before
 # tests/, which checks them.
 foreach(dir base pipeline io capture config daemon synth eval render cli man)
   add_subdirectory(${dir})
 endforeach()
-if(BUILD_TESTING)
+if(SHADESCAN_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(bench)
 endif()
