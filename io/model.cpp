@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/error.hpp"
+#include "pipeline/paper/mesh_boundary.hpp"
 
 namespace shadescan {
 
@@ -20,30 +21,6 @@ std::vector<Face> model_faces(const PlanarMesh& mesh) {
   out.reserve(mesh.faces.size());
   for (const auto& f : mesh.faces) out.push_back({f[0], f[2], f[1]});
   return out;
-}
-
-// Directed sides u -> v of faces that no other face shares: the outlines, each side once, in the
-// direction its one face runs it.
-std::vector<std::pair<int, int>> open_sides(const std::vector<Face>& faces) {
-  std::vector<std::pair<int, int>> sides;
-  sides.reserve(faces.size() * 3);
-  for (const auto& f : faces)
-    for (int k = 0; k < 3; ++k) sides.emplace_back(f[k], f[(k + 1) % 3]);
-  std::vector<std::pair<int, int>> undirected(sides.size());
-  for (std::size_t i = 0; i < sides.size(); ++i)
-    undirected[i] = std::minmax(sides[i].first, sides[i].second);
-  std::vector<std::size_t> order(sides.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return undirected[a] < undirected[b]; });
-  std::vector<std::pair<int, int>> open;
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i + 1;
-    while (j < order.size() && undirected[order[j]] == undirected[order[i]]) ++j;
-    if (j - i == 1) open.push_back(sides[order[i]]);
-    i = j;
-  }
-  return open;
 }
 
 Model::VertexHandle add_vertex(Model& m, const Reconstruction& r, std::size_t i, float z) {
