@@ -287,9 +287,15 @@ class Loop {
   bool deliver(Ready& ready) {
     Finished& f = ready.finished;
     const FrameResult& r = f.result;
-    const bool quarantine = !r.ok() && d_.source->quarantines_failures();
     std::string quarantined_as;
+    bool quarantine = false;
     try {
+      // Staged on this thread when the worker's staging failed; a model the writers refuse
+      // makes the frame a failure here as there (stage_frame), before it is sorted.
+      if (!f.staged && r.ok())
+        f.staged = stage_frame(*d_.spool, f.result, d_.config.output.formats, f.frame.bgr,
+                               d_.config.output.preview_size);
+      quarantine = !r.ok() && d_.source->quarantines_failures();
       if (quarantine) {
         f.staged.reset();
         quarantined_as = d_.spool->write_failure(f.frame.origin, r);

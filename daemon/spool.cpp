@@ -158,10 +158,29 @@ StagedPublish Spool::stage(const FrameResult& result, const std::vector<std::str
     staged.files_.push_back(record_file);
   } catch (const Error&) {
     throw;  // staged's destructor removes the folder
-  } catch (const std::exception& e) {
+  } catch (const fs::filesystem_error& e) {
     throw Error(ErrorKind::io, "publish " + result.id + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw Error(ErrorKind::internal, "publish " + result.id + ": " + e.what());
   }
   return staged;
+}
+
+StagedPublish stage_frame(const Spool& spool, FrameResult& result,
+                          const std::vector<std::string>& formats, const cv::Mat& texture,
+                          cv::Size preview_size) {
+  try {
+    return spool.stage(result, formats, texture, preview_size);
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::io || !result.ok()) throw;
+    result.model.reset();
+    result.vertices = 0;
+    result.faces = 0;
+    result.objects.clear();
+    result.error_kind = ErrorKind::internal;
+    result.error = std::string("the model could not be written: ") + e.what();
+  }
+  return spool.stage(result, formats, texture, preview_size);
 }
 
 void Spool::commit(StagedPublish staged) {

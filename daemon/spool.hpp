@@ -60,8 +60,9 @@ class Spool {
   // Writes one file per format of result.model (none for a failed frame: a failure record) and
   // the record, with "files" added, into a folder of tmp/: a model file per model format, and
   // for "png" (preview_format) <id>.png, the model drawn from three-quarters (render's iso
-  // view) at `preview_size`. Safe to call from several threads at once. Throws Error(io),
-  // leaving nothing behind; Error(usage) for an unknown format, or "obj" with "png".
+  // view) at `preview_size`. Safe to call from several threads at once. Throws Error(io) when
+  // the file system fails, leaving nothing behind; Error(usage) for an unknown format, or "obj"
+  // with "png"; Error(bad_input) or Error(internal) for a model the writers refuse.
   StagedPublish stage(const FrameResult& result, const std::vector<std::string>& formats,
                       const cv::Mat& texture,
                       cv::Size preview_size = OutputConfig{}.preview_size) const;
@@ -100,5 +101,14 @@ class Spool {
   std::uint64_t next_order_ = 0;
   mutable std::atomic<std::uint64_t> next_stage_{0};  // names staging folders apart
 };
+
+// Spool::stage, except that a model the writers refuse (an Error of any kind but io: a vertex
+// that is not a finite point, say) makes the frame a failure, kind internal, staged as its
+// record: written again, the same model would be refused again, and a frame retried as if the
+// disk were full would hold every later frame back for good. Throws what staging the record
+// throws: Error(io), or Error(usage) for formats stage refuses whatever the frame.
+StagedPublish stage_frame(const Spool& spool, FrameResult& result,
+                          const std::vector<std::string>& formats, const cv::Mat& texture,
+                          cv::Size preview_size = OutputConfig{}.preview_size);
 
 }  // namespace shadescan

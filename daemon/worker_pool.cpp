@@ -37,9 +37,9 @@ void WorkerPool::work(const std::shared_ptr<Shared>& shared) {
     if (job.spool) {
       try {
         finished.staged =
-            job.spool->stage(finished.result, job.formats, job.frame.bgr, job.preview_size);
+            stage_frame(*job.spool, finished.result, job.formats, job.frame.bgr, job.preview_size);
       } catch (const std::exception&) {
-        // A full disk, say: the daemon's thread publishes it again, and reports the error then.
+        // A full disk, say: the daemon's thread stages it again, and reports the error then.
       }
     }
     finished.frame = std::move(job.frame);

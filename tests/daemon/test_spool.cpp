@@ -5,6 +5,8 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <limits>
+
 #include "base/error.hpp"
 #include "daemon/spool.hpp"
 #include "io/model.hpp"
@@ -120,6 +122,39 @@ TEST(Spool, ObjWithPngIsRefusedAndNothingIsWritten) {
     EXPECT_EQ(e.kind(), ErrorKind::usage);
   }
   EXPECT_TRUE(names(spool.out()).empty());
+  EXPECT_TRUE(names(spool.tmp()).empty());
+}
+
+// A model the writers refuse is the frame's failure, not the disk's: staged as a record of kind
+// internal (and nothing else), where the daemon used to retry it every second for good, holding
+// back every frame behind it.
+TEST(Spool, AModelTheWritersRefuseIsStagedAsAFailureRecord) {
+  TempDir dir;
+  Spool spool(dir / "spool");
+  Model model = disc_model();
+  model.set_point(model.vertex_handle(0),
+                  Model::Point(std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f));
+  for (const std::vector<std::string>& formats :
+       {std::vector<std::string>{"om", "glb"}, std::vector<std::string>{"png"}}) {
+    const std::string id = "id-" + formats.back();
+    FrameResult r = result(id, &model);
+    try {
+      (void)spool.stage(r, formats, test::disc_image(1));
+      ADD_FAILURE() << formats.back() << ": a model with a NaN vertex was staged";
+    } catch (const Error& e) {
+      EXPECT_NE(e.kind(), ErrorKind::io) << e.what();
+    }
+    spool.commit(stage_frame(spool, r, formats, test::disc_image(1)));
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.error_kind, ErrorKind::internal);
+    const nlohmann::json record = test::read_json(spool.out() / (id + ".json"));
+    EXPECT_EQ(record["ok"], false);
+    EXPECT_EQ(record["error_kind"], "internal");
+    EXPECT_NE(record["error"].get<std::string>().find("not a finite point"), std::string::npos)
+        << record["error"];
+    EXPECT_TRUE(record["files"].empty());
+  }
+  EXPECT_EQ(names(spool.out()), (std::vector<std::string>{"id-glb.json", "id-png.json"}));
   EXPECT_TRUE(names(spool.tmp()).empty());
 }
 
