@@ -1,4 +1,5 @@
 // shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--capture clean|kiosk|both]
+//                [--kiosk-variant N]
 //                [--set K=V]... [--renders]
 #include <algorithm>
 #include <filesystem>
@@ -35,6 +36,7 @@ struct EvalArgs {
   double noise = 0;
   int jpeg = 0;
   std::string capture = "both";
+  int kiosk_variant = 0;
   std::vector<std::string> sets;
   bool renders = false;
   bool pictures = false;
@@ -62,6 +64,7 @@ void run(const EvalArgs& args) {
     throw Error(ErrorKind::usage,
                 "--capture takes clean, kiosk or both, got '" + args.capture + "'");
   }
+  options.kiosk_variant = args.kiosk_variant;
   for (const auto& kv : args.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -141,6 +144,11 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--capture", args->capture,
                   "clean (the paper's conditions), kiosk (backdrop paper, lamp off the axis, cast "
                   "shadow, fall-off, vignetting, noise, JPEG) or both, side by side")
+      ->capture_default_str();
+  cmd->add_option("--kiosk-variant", args->kiosk_variant,
+                  "another draw of each scene's kiosk (paper, lamp, fall-off, noise): 0 is the "
+                  "benchmark's, on which the pipeline was tuned; 1, 2, ... are held out")
+      ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   cmd->add_option("--set", args->sets, "a pipeline parameter KEY=VALUE for every run (repeatable)")
       ->expected(1)

@@ -90,6 +90,10 @@ nlohmann::json summary(const Reconstruction& r, const Model& model, const Params
   j["vertices"] = model.n_vertices();
   j["faces"] = model.n_faces();
   j["delta"] = r.delta;
+  if (r.light) {
+    j["light"] = {(*r.light)[0], (*r.light)[1], (*r.light)[2]};
+    j["light_ambient"] = r.ambient;
+  }
   j["clusters"] = nlohmann::json::array();
   for (std::size_t c = 0; c < r.clusters.sizes.size(); ++c) {
     j["clusters"].push_back(

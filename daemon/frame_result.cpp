@@ -34,6 +34,8 @@ FrameResult process_frame(const Frame& frame, const Params& params, const std::s
                                                  .count()});
     result.warnings = r.warnings;
     result.objects = summarise_objects(r.outline);
+    result.light = r.light;
+    result.ambient = r.ambient;
     result.model = std::move(model);
   } catch (const Error& e) {
     fail(e.kind(), e.what());

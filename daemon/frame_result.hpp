@@ -31,6 +31,8 @@ struct FrameResult {
   std::vector<StageTiming> timings;  // per stage, then build_model
   std::vector<std::string> warnings;
   std::vector<ObjectSummary> objects;  // each its own connected mesh, largest first
+  std::optional<cv::Vec3d> light;      // the lamp's direction, when the mode estimated it
+  double ambient = 0;                  // and the ambient share of the light
 
   std::optional<ErrorKind> error_kind;  // set exactly when the frame failed
   std::string error;

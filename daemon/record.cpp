@@ -27,6 +27,10 @@ nlohmann::json record_json(const FrameResult& r) {
       {"ok", r.ok()},
       {"error", nullptr},
   };
+  if (r.light) {
+    record["light"] = {(*r.light)[0], (*r.light)[1], (*r.light)[2]};
+    record["light_ambient"] = r.ambient;
+  }
   if (r.error_kind) {
     record["error"] = r.error;
     record["error_kind"] = to_string(*r.error_kind);

@@ -177,6 +177,7 @@ StagedPublish stage_frame(const Spool& spool, FrameResult& result,
     result.vertices = 0;
     result.faces = 0;
     result.objects.clear();
+    result.light.reset();
     result.error_kind = ErrorKind::internal;
     result.error = std::string("the model could not be written: ") + e.what();
   }

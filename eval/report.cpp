@@ -153,6 +153,14 @@ std::string markdown_table(const std::vector<EvalRow>& rows) {
       out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.iou; }), 3) + " |";
     out += "\n";
   }
+  bool any_lamp = false;
+  for (const auto& r : rows) any_lamp = any_lamp || std::isfinite(r.lamp_error_deg);
+  if (any_lamp) {
+    out += "| lamp error, deg (mean) |";
+    for (const auto& col : columns)
+      out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.lamp_error_deg; }), 1) + " |";
+    out += "\n";
+  }
   out += "| ms per frame (mean) |";
   for (const auto& col : columns)
     out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.ms; }), 1) + " |";
@@ -160,12 +168,12 @@ std::string markdown_table(const std::vector<EvalRow>& rows) {
 }
 
 std::string csv_table(const std::vector<EvalRow>& rows) {
-  std::string out = "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou\n";
+  std::string out = "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou,lamp_error_deg\n";
   for (const auto& r : rows) {
     out += csv_field(r.scene) + "," + csv_field(r.mode) + "," + fixed(r.agreement.nrmse, 6) + "," +
            fixed(r.agreement.correlation, 6) + "," + std::to_string(r.vertices) + "," +
            fixed(r.ms, 3) + "," + csv_field(r.error) + "," + csv_field(r.capture) + "," +
-           fixed(r.iou, 6) + "\n";
+           fixed(r.iou, 6) + "," + fixed(r.lamp_error_deg, 3) + "\n";
   }
   return out;
 }

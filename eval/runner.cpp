@@ -1,4 +1,8 @@
 #include "eval/runner.hpp"
+
+#include <numbers>
+
+#include <cmath>
 #include "base/text.hpp"
 
 #include <algorithm>
@@ -86,8 +90,9 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
   for (const auto& name : scenes) {
     const synth::Scene clean = make_any_scene(name, scene_options);
     for (const auto& capture : options.captures) {
-      synth::Scene scene =
-          capture == "kiosk" ? synth::kiosk_capture(clean, synth::kiosk_for(name)) : clean;
+      const synth::KioskCapture kiosk = synth::kiosk_for(name, options.kiosk_variant);
+      synth::Scene scene = capture == "kiosk" ? synth::kiosk_capture(clean, kiosk) : clean;
+      const cv::Vec3d lamp = capture == "kiosk" ? synth::lamp_direction(kiosk) : cv::Vec3d(0, 0, 1);
       if (capture != "clean")
         scene.name += "-" + capture;  // e.g. renders/vase-kiosk-value-front.png
       if (options.on_scene) options.on_scene(scene);
@@ -107,6 +112,9 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
           row.agreement = agreement(r.depth, true_depth_at(scene, r));
           row.vertices = r.depth.size();
           row.iou = footprint_iou(r, scene.mask);
+          if (r.light)
+            row.lamp_error_deg =
+                std::acos(std::clamp(r.light->dot(lamp), -1.0, 1.0)) * 180 / std::numbers::pi;
           for (const auto& t : r.timings) row.ms += t.ms;
           if (options.on_result) options.on_result(scene, mode, r);
         } catch (const Error& e) {

@@ -23,6 +23,9 @@ struct EvalRow {
   std::string error;              // why the mode failed on this scene; empty when it did not
   std::string capture = "clean";  // "clean" (the paper's conditions) or "kiosk" (synth/capture.hpp)
   double iou = std::numeric_limits<double>::quiet_NaN();  // footprint against the true mask
+  // Angle between the lamp the mode estimated (Reconstruction::light) and the true one (the
+  // camera's axis for clean pictures), degrees; NaN when the mode made no estimate.
+  double lamp_error_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct EvalOptions {
@@ -34,6 +37,7 @@ struct EvalOptions {
   // How each scene is pictured: "clean", "kiosk" (synth::kiosk_capture under
   // synth::kiosk_for(scene)), or both, each a row of its own.
   std::vector<std::string> captures{"clean"};
+  int kiosk_variant = 0;  // synth::kiosk_for's variant: 0 the benchmark's, others held out
   Params params;  // every run starts from these; mode (and max_objects, see run_eval) per run
   // Called with each picture before its modes run, e.g. to save it.
   std::function<void(const synth::Scene&)> on_scene;

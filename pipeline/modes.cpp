@@ -12,6 +12,7 @@
 #include "pipeline/pixel_values.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
+#include "pipeline/sfs/inflation.hpp"
 #include "pipeline/sfs/tsai_shah.hpp"
 
 namespace shadescan {
@@ -73,7 +74,11 @@ void tsai_shah_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
 }
 
 void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
-  const ShadingDepth sfs = color_sfs(bgr, r.outline.mask, params);
+  const ShadingDepth sfs = color_sfs(bgr, r.outline.mask, params, r.backdrop_light);
+  if (sfs.light.samples > 0) {
+    r.light = sfs.light.direction;
+    r.ambient = sfs.light.ambient;
+  }
   for (std::size_t i = 0; i < r.pixels.size(); ++i) {
     r.depth[i] = sample_depth(sfs.depth, r.pixels[i], params.sfs_downsample);
   }
@@ -95,7 +100,15 @@ void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
   }
 }
 
+// The silhouette prior alone: the baseline a shading mode must beat on self-occluding bodies.
+void inflation_stage(const cv::Mat&, const Params&, Reconstruction& r) {
+  const cv::Mat inside_by = distance_inside(r.outline.mask);
+  const cv::Mat z = inflation(r.outline.mask, inside_by);
+  for (std::size_t i = 0; i < r.pixels.size(); ++i) r.depth[i] = z.at<float>(r.pixels[i]);
+}
+
 constexpr Stage kIntensity{"intensity", intensity_stage};
+constexpr Stage kInflation{"inflation", inflation_stage};
 constexpr Stage kPaperIntensity{"intensity", paper_intensity_stage};
 constexpr Stage kFlatRegions{"flat_regions", flat_regions_stage};
 constexpr Stage kCutting{"cutting", cutting_stage};
@@ -134,6 +147,11 @@ const std::vector<Mode>& modes() {
        IntensityKind::value,
        "backdrop",
        {kIntensity, kColorSfs}},
+      {"inflation",
+       "the silhouette inflated to a round body, z = sqrt(d (2R - d)) (Teddy); no shading",
+       IntensityKind::value,
+       "backdrop",
+       {kIntensity, kInflation}},
   };
   return all;
 }

@@ -180,6 +180,11 @@ const std::vector<Field>& fields() {
     real("sfs_rim_shading",
          "color-sfs: silhouette pixels with S below this are rims (z = 0), others cliffs",
          &Params::sfs_rim_shading, 0, 1);
+    choice("sfs_light",
+           "color-sfs: estimate (the backdrop's fall-off divided out, the lamp's direction and "
+           "ambient share read from the rim) | camera (a lamp at the camera, no ambient: the "
+           "paper's assumption)",
+           &Params::sfs_light, {"estimate", "camera"});
     flag("solid",
          "true: the model is closed into a watertight solid (walls down the outline, a flat "
          "back) for 3D printing; false: the relief alone, an open surface",

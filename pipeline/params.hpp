@@ -58,6 +58,9 @@ struct Params {
   double sfs_albedo_percentile = 99;   // color-sfs: this percentile of a paint's S is 1
   double sfs_smooth = 0;               // color-sfs: Gaussian sigma (px) on S against noise; 0 = off
   double sfs_rim_shading = 0.5;        // color-sfs: silhouette pixels darker than this may be rims
+  // color-sfs: "estimate" measures the light from the frame (the backdrop's fall-off, the lamp's
+  // direction and the ambient share from the rim); "camera" takes the paper's lamp at the camera.
+  std::string sfs_light = "estimate";
 
   // The published model (io/model.hpp): the relief as it is, an open surface, or closed into a
   // printable solid: side walls down the outline to a flat back base_depth below the lowest

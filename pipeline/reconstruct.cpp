@@ -76,6 +76,7 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
                                        ? backdrop_from_border(bgr)
                                        : backdrop_from_reference(as_bgr8(background), bgr);
     r.outline = outline_from_mask(backdrop_mask(bgr, backdrop, effective), effective);
+    r.backdrop_light = backdrop.brightness;
   } else {
     r.outline = find_outline(bgr, effective);
   }

@@ -2,6 +2,7 @@
 // The whole pipeline: one BGR image in, one mesh with a depth per vertex out.
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,13 @@ struct Reconstruction {
   double delta = 0;               // the cutting algorithm's delta, Eq. (2)
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;
+  // The backdrop outline's model of the light falling on the scene: the backdrop's brightness at
+  // every pixel (CV_32F, grey levels; fall-off and vignetting), empty with any other outline.
+  cv::Mat backdrop_light;
+  // The lamp's direction as the shading shows it (x right, y down, z towards the camera; unit),
+  // and the share of ambient light; set by the modes that estimate them (color-sfs).
+  std::optional<cv::Vec3d> light;
+  double ambient = 0;
 };
 
 // Runs contour (or the given mask), vertices, mesh, then the stages of params.mode.

@@ -79,9 +79,10 @@ cv::Vec3d paper_colour(const std::string& name) {
   throw Error(ErrorKind::usage, "unknown paper '" + name + "'");
 }
 
-KioskCapture kiosk_for(const std::string& scene_name) {
+KioskCapture kiosk_for(const std::string& scene_name, int variant) {
   Fnv1a h;
   h.add(scene_name);
+  if (variant != 0) h.add("#" + std::to_string(variant));
   const std::uint64_t seed = h.value();
   cv::RNG rng(seed);
   KioskCapture k;
@@ -92,6 +93,11 @@ KioskCapture kiosk_for(const std::string& scene_name) {
   k.vignetting = rng.uniform(0.10, 0.25);
   k.seed = seed;
   return k;
+}
+
+cv::Vec3d lamp_direction(const KioskCapture& k) {
+  const double t = radians(k.lamp_tilt_deg), a = radians(k.lamp_azimuth_deg);
+  return {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)};
 }
 
 cv::Mat cast_shadow(const cv::Mat& depth, double tilt_deg, double azimuth_deg) {
@@ -146,8 +152,7 @@ Scene kiosk_capture(const Scene& clean, const KioskCapture& k) {
   cv::distanceTransform(255 - clean.mask, to_object, cv::DIST_L2, 3);
   const double contact_px = 0.03 * std::min(size.width * 0.75, double(size.height));
 
-  const double t = radians(k.lamp_tilt_deg), a = radians(k.lamp_azimuth_deg);
-  const cv::Vec3d light(std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t));
+  const cv::Vec3d light = lamp_direction(k);
   const cv::Vec3d half = cv::normalize(light + cv::Vec3d(0, 0, 1));
   // Exposure: the unshadowed paper facing the camera comes out at about 225 of 255 before
   // fall-off, as an auto-exposed camera sets it.

@@ -44,8 +44,13 @@ cv::Vec3d paper_colour(const std::string& name);
 
 // The kiosk the benchmark renders `scene_name` under: paper, lamp direction and tilt, fall-off
 // and seed vary from scene to scene (each drawn from the name), so that no scene is lit the
-// way its neighbour is.
-KioskCapture kiosk_for(const std::string& scene_name);
+// way its neighbour is. Variant 0 is the benchmark's own kiosk; each other variant is another draw
+// of everything (paper, lamp, fall-off, noise) for the same scene: captures nothing was tuned on.
+KioskCapture kiosk_for(const std::string& scene_name, int variant = 0);
+
+// The unit vector towards the lamp (x right, y down, z towards the camera), as the pipeline
+// reports its estimate (Reconstruction::light).
+cv::Vec3d lamp_direction(const KioskCapture& k);
 
 // The scene as the kiosk's camera delivers it: image replaced; shading becomes the light
 // actually falling on each pixel (0..1, cast shadows included); albedo of the backdrop becomes

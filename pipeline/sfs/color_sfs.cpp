@@ -7,6 +7,7 @@
 #include "pipeline/pixel_values.hpp"
 #include "pipeline/sfs/albedo.hpp"
 #include "pipeline/sfs/eikonal.hpp"
+#include "pipeline/sfs/inflation.hpp"
 
 namespace shadescan {
 
@@ -100,6 +101,9 @@ namespace {
 constexpr double kUnreadableAlbedo = 0.08;
 constexpr float kUnreadableValue = 20.0f / 255;
 constexpr float kRimWidth = 3.0f;  // px of the grid
+// A pixel at the sensor's ceiling shows where the light ran out of levels, not its shading (a
+// highlight, an over-exposed face).
+constexpr float kSaturatedValue = 250.0f / 255;
 
 // The shading of unreadable pixels is filled in from the readable object pixels around them, by
 // normalised convolution at growing scales (a weighted mean, so it stays within the readable
@@ -117,7 +121,8 @@ void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask
     auto* u = unreadable.ptr<unsigned char>(y);
     for (int x = 0; x < mask.cols; ++x) {
       if (m[x] == 0) continue;
-      if (albedo[l[x]] < kUnreadableAlbedo || (v[x] < kUnreadableValue && d[x] > kRimWidth)) {
+      if (albedo[l[x]] < kUnreadableAlbedo || (v[x] < kUnreadableValue && d[x] > kRimWidth) ||
+          v[x] >= kSaturatedValue) {
         u[x] = 255;
       }
     }
@@ -140,6 +145,53 @@ void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask
   shading.setTo(1, todo);  // nothing readable within reach: flat
 }
 
+// The eikonal solve below assumes the paper's light: a lamp at the camera and nothing else. What
+// the rim measured is turned into the S that light would have given. The ambient share is taken
+// off (S' = (S - a) / (1 - a)); then, for a lamp off the axis, S' = n . L is turned into n_z by
+// the ratio n_z / (n . L) of the inflated silhouette's normals, which are right where it matters
+// most (at an occluding rim, in the image plane). Where the prior turns away from the lamp
+// (attached shadow) S says nothing of the shape and the prior's own n_z is taken.
+// Small readings are left alone: below kLeastAmbient the first rim pixels' own slant explains the
+// ambient read, and within kLeastTilt of the axis the prior's errors cost more than the tilt
+// does (both measured on the clean scenes, where the truth is a lamp at the camera).
+// And a rim that follows the law less closely than kLeastFit (RMS of S; the scanned animals'
+// rims, with legs, fur and folds, fit to 0.07-0.16, the smooth scenes' to 0.01-0.07 at kiosk
+// noise) gives a lamp too rough to correct by: it is reported, not used.
+constexpr double kLeastAmbient = 0.1;
+constexpr double kLeastFit = 0.07;
+constexpr double kLeastTilt = 5 * 3.14159265358979 / 180;
+
+void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
+                     const LightEstimate& light, const Params& params) {
+  const double a = light.ambient >= kLeastAmbient ? light.ambient : 0.0;
+  const bool tilted = std::acos(std::clamp(light.direction[2], -1.0, 1.0)) >= kLeastTilt;
+  if (a == 0 && !tilted) return;
+  cv::Mat zx, zy;
+  if (tilted) {
+    const cv::Mat z = inflation(mask, inside_by);
+    cv::Sobel(z, zx, CV_32F, 1, 0, 3, 1.0 / 8);
+    cv::Sobel(z, zy, CV_32F, 0, 1, 3, 1.0 / 8);
+  }
+  for (int y = 0; y < shading.rows; ++y) {
+    auto* s = shading.ptr<float>(y);
+    const auto* m = mask.ptr<unsigned char>(y);
+    for (int x = 0; x < shading.cols; ++x) {
+      if (m[x] == 0) continue;
+      double lit = std::clamp((s[x] - a) / (1 - a), params.sfs_min_shading, 1.0);
+      if (tilted) {
+        const cv::Vec3d n = cv::normalize(cv::Vec3d(-zx.at<float>(y, x), -zy.at<float>(y, x), 1));
+        const double facing = n.dot(light.direction);
+        // facing / n_z is 1 with the lamp at the camera, <= 0 in attached shadow.
+        const double w = std::clamp(facing / std::max(n[2], 1e-3) / 0.5, 0.0, 1.0);
+        const double camera =
+            std::clamp(lit * n[2] / std::max(facing, 1e-3), params.sfs_min_shading, 1.0);
+        lit = w * camera + (1 - w) * n[2];
+      }
+      s[x] = static_cast<float>(lit);
+    }
+  }
+}
+
 // Every f-th pixel, the middle one of each f x f cell: a lower-resolution camera, with no pixel
 // mixing the object with the backdrop, so that a rim stays as dark as at full resolution.
 cv::Mat subsample(const cv::Mat& image, int f) {
@@ -159,10 +211,12 @@ cv::Mat subsample(const cv::Mat& image, int f) {
 
 }  // namespace
 
-ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const Params& params) {
+ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const Params& params,
+                       const cv::Mat& light_field) {
   const int f = params.sfs_downsample;
   const cv::Mat bgr = f > 1 ? subsample(full_bgr, f) : full_bgr;
   const cv::Mat mask = f > 1 ? subsample(full_mask, f) : full_mask;
+  const bool estimate = params.sfs_light == "estimate";
   ShadingDepth out;
   MaterialOptions options;
   options.max_materials = params.sfs_materials;
@@ -170,13 +224,25 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   options.samples = params.kmeans_samples;
   options.seed = params.kmeans_seed;
   out.materials = segment_materials(bgr, mask, options);
-  const cv::Mat value = value_image(bgr);
+  cv::Mat value = value_image(bgr);
+  if (estimate && !light_field.empty()) {
+    // The backdrop's brightness is the light's fall-off and the lens's vignetting: divided out,
+    // a paint reads the same at the frame's corner as at its centre.
+    const cv::Mat field = f > 1 ? subsample(light_field, f) : light_field;
+    const double typical = cv::mean(field, mask)[0];
+    if (typical > 1) value = value / (field / typical);
+  }
   out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
   // One distance transform serves the fill's and the rims' "how far inside" (it was computed
   // twice, the costliest part of both).
   const cv::Mat inside_by = distance_inside(mask);
   fill_unreadable(out.shading, value, mask, inside_by, out.materials, out.albedo);
+  if (estimate) {
+    out.light = estimate_light(out.shading, mask, inside_by);
+    if (out.light.samples > 0 && out.light.residual <= kLeastFit)
+      to_camera_light(out.shading, mask, inside_by, out.light, params);
+  }
   const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading, inside_by);
   if (params.sfs_smooth > 0) {
     // Near S = 1 the slope sqrt(1/S^2 - 1) is infinitely sensitive to S: noise of 1 % on a flat

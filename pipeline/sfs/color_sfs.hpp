@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pipeline/params.hpp"
+#include "pipeline/sfs/light_estimate.hpp"
 #include "pipeline/sfs/materials.hpp"
 
 namespace shadescan {
@@ -17,6 +18,7 @@ struct ShadingDepth {
   cv::Mat shading;  // CV_32F, S in [sfs_min_shading, 1] inside the mask, 1 outside
   Materials materials;
   std::vector<double> albedo;  // per material, V units
+  LightEstimate light;         // samples == 0: none made
 };
 
 // S = V / albedo(label), clamped to [min_shading, 1]: a black pixel gets the steepest slope
@@ -41,7 +43,10 @@ cv::Mat distance_inside(const cv::Mat& mask);
 // 3 px inside the silhouette, takes the shading of its surroundings.
 // The whole solve on bgr (CV_8UC3) inside mask, on every params.sfs_downsample-th pixel (the
 // middle one of each cell, not an average: averaging would mix a rim with the backdrop).
-ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params);
+// light_field: the backdrop's brightness at every pixel (Reconstruction::backdrop_light), by
+// which V is divided before anything else; empty: the light is taken as even.
+ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params,
+                       const cv::Mat& light_field = {});
 
 // Bilinear sample of a grid depth map at pixel p of the full-resolution image.
 double sample_depth(const cv::Mat& depth, cv::Point p, int downsample);

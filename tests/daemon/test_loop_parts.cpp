@@ -1,6 +1,8 @@
 // Small parts of the daemon: IDs and timestamps, frame results and their records, status.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "daemon/frame_id.hpp"
 #include "daemon/frame_result.hpp"
 #include "daemon/record.hpp"
@@ -58,6 +60,45 @@ TEST(ProcessFrame, GoodFrameGivesAModelAndAFullRecord) {
   ASSERT_EQ(record["objects"].size(), 1u) << record.dump();
   EXPECT_GT(record["objects"][0]["area_px"].get<double>(), 100);
   ASSERT_EQ(record["objects"][0]["bbox"].size(), 4u);
+}
+
+// A red ball lit from the camera (V = n_z) on grey paper.
+cv::Mat lit_ball() {
+  cv::Mat img(240, 320, CV_8UC3, cv::Scalar(150, 150, 150));
+  const double radius = 80;
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const double dx = x - 160.0, dy = y - 120.0, r2 = (dx * dx + dy * dy) / (radius * radius);
+      if (r2 >= 1) continue;
+      const double v = 250 * std::sqrt(1 - r2);  // a red paint, every channel shaded alike
+      img.at<cv::Vec3b>(y, x) = {cv::saturate_cast<unsigned char>(0.1 * v),
+                                 cv::saturate_cast<unsigned char>(0.1 * v),
+                                 cv::saturate_cast<unsigned char>(v)};
+    }
+  }
+  return img;
+}
+
+// Issue 9: the light color-sfs measured is in the record, a unit vector towards the lamp; a mode
+// that measures none has no "light".
+TEST(ProcessFrame, TheRecordHasTheLightTheModeMeasured) {
+  Frame f;
+  f.bgr = lit_ball();
+  Params p;
+  p.mode = "color-sfs";
+  const nlohmann::json record = record_json(process_frame(f, p, "ball"));
+  ASSERT_TRUE(record["ok"].get<bool>()) << record.dump();
+  ASSERT_TRUE(record.contains("light")) << record.dump();
+  ASSERT_EQ(record["light"].size(), 3u);
+  const cv::Vec3d light(record["light"][0].get<double>(), record["light"][1].get<double>(),
+                        record["light"][2].get<double>());
+  EXPECT_NEAR(cv::norm(light), 1.0, 1e-6);
+  EXPECT_GT(light[2], 0.995) << record["light"] << ": the ball is lit from the camera";
+  EXPECT_LT(record["light_ambient"].get<double>(), 0.05);
+  p.mode = "paper";
+  const nlohmann::json paper = record_json(process_frame(f, p, "ball"));
+  EXPECT_TRUE(paper["ok"].get<bool>());
+  EXPECT_FALSE(paper.contains("light"));
 }
 
 // A background of another size than the frame fails that frame, with its record.

@@ -29,7 +29,7 @@ TEST(EvalCli, WritesTheTableCsvChartAndRenders) {
   while (std::getline(lines, line)) rows.push_back(line);
   // Clean and kiosk side by side, the default: a row per scene, mode and capture.
   ASSERT_EQ(rows.size(), 5u) << csv;
-  EXPECT_EQ(rows[0], "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou");
+  EXPECT_EQ(rows[0], "scene,mode,nrmse,correlation,vertices,ms,error,capture,iou,lamp_error_deg");
   EXPECT_EQ(rows[1].rfind("sphere-plate,value,0.3", 0), 0u) << rows[1];  // ~0.31
   EXPECT_EQ(rows[2].rfind("sphere-plate,paper,0.0", 0), 0u) << rows[2];  // ~0.02
   EXPECT_NE(rows[1].find(",clean,0.9"), std::string::npos) << rows[1];   // IoU ~0.99

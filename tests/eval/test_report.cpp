@@ -30,12 +30,14 @@ TEST(Report, MarkdownHasACellPerSceneAndModeAndTheMeans) {
 
 TEST(Report, CsvQuotesWhatNeedsQuoting) {
   const std::string csv = csv_table(rows());
-  EXPECT_EQ(csv.rfind("scene,mode,nrmse,correlation,vertices,ms,error,capture,iou\n", 0), 0u);
-  EXPECT_NE(csv.find("vase,color-sfs,0.030000,0.990000,900,10.000,,clean,n/a\n"),
+  EXPECT_EQ(
+      csv.rfind("scene,mode,nrmse,correlation,vertices,ms,error,capture,iou,lamp_error_deg\n", 0),
+      0u);
+  EXPECT_NE(csv.find("vase,color-sfs,0.030000,0.990000,900,10.000,,clean,n/a,n/a\n"),
             std::string::npos)
       << csv;
   EXPECT_NE(csv.find("sphere-plate,color-sfs,n/a,n/a,0,0.000,\"no object found: \"\"x\"\", "
-                     "y\",clean,n/a\n"),
+                     "y\",clean,n/a,n/a\n"),
             std::string::npos)
       << csv;
 }

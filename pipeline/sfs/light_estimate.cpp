@@ -1,0 +1,142 @@
+#include "pipeline/sfs/light_estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace shadescan {
+namespace {
+
+struct RimSample {
+  double nx = 0, ny = 0;  // the outline's outward normal
+  double s = 0;
+};
+
+struct Fit {
+  double tilt = 0, azimuth = 0;  // radians
+  double ambient = 0;
+  double error = 0;  // sum of squared residuals
+};
+
+double predicted(const RimSample& r, double lx, double ly) {
+  return std::max(0.0, r.nx * lx + r.ny * ly);
+}
+
+// For a lamp direction the ambient share has a closed form: S - p = a (1 - p) in least squares.
+Fit fit_at(const std::vector<RimSample>& rim, double tilt, double azimuth) {
+  const double lx = std::sin(tilt) * std::cos(azimuth), ly = std::sin(tilt) * std::sin(azimuth);
+  double num = 0, den = 0;
+  for (const RimSample& r : rim) {
+    const double p = predicted(r, lx, ly);
+    num += (r.s - p) * (1 - p);
+    den += (1 - p) * (1 - p);
+  }
+  Fit f{tilt, azimuth, den > 0 ? std::clamp(num / den, 0.0, 0.9) : 0.0, 0};
+  for (const RimSample& r : rim) {
+    const double e = r.s - (f.ambient + (1 - f.ambient) * predicted(r, lx, ly));
+    f.error += e * e;
+  }
+  return f;
+}
+
+Fit search(const std::vector<RimSample>& rim, double tilt_lo, double tilt_hi, double tilt_step,
+           double az_lo, double az_hi, double az_step) {
+  Fit best = fit_at(rim, 0, 0);
+  for (double t = std::max(0.0, tilt_lo); t <= tilt_hi + 1e-9; t += tilt_step) {
+    for (double a = az_lo; a < az_hi - 1e-9; a += az_step) {
+      const Fit f = fit_at(rim, t, a);
+      if (f.error < best.error) best = f;
+    }
+  }
+  return best;
+}
+
+Fit search_all(const std::vector<RimSample>& rim) {
+  constexpr double deg = std::numbers::pi / 180;
+  const Fit coarse = search(rim, 0, 50 * deg, 5 * deg, 0, 360 * deg, 10 * deg);
+  return search(rim, coarse.tilt - 5 * deg, coarse.tilt + 5 * deg, 1 * deg,
+                coarse.azimuth - 10 * deg, coarse.azimuth + 10 * deg, 2 * deg);
+}
+
+}  // namespace
+
+LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask,
+                             const cv::Mat& inside_by) {
+  // The outward normal of the outline, from the gradient of the blurred mask: a few px of blur
+  // turn the staircase of a pixel outline into a direction.
+  cv::Mat soft, gx, gy;
+  mask.convertTo(soft, CV_32F, 1.0 / 255);
+  cv::GaussianBlur(soft, soft, {0, 0}, 2.0);
+  cv::Sobel(soft, gx, CV_32F, 1, 0);
+  cv::Sobel(soft, gy, CV_32F, 0, 1);
+  std::vector<RimSample> rim;
+  std::size_t border = 0;
+  constexpr int kEdge = 3;  // an object cut by the frame's edge has no rim there
+  constexpr double kProbe = 3;
+  constexpr double kCliffRise = 0.02, kCliffShading = 0.5;
+  for (int y = kEdge; y < mask.rows - kEdge; ++y) {
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* d = inside_by.ptr<float>(y);
+    const auto* s = shading.ptr<float>(y);
+    const auto* dx = gx.ptr<float>(y);
+    const auto* dy = gy.ptr<float>(y);
+    for (int x = kEdge; x < mask.cols - kEdge; ++x) {
+      if (m[x] == 0 || d[x] > 1.5f) continue;
+      const double len = std::hypot(dx[x], dy[x]);
+      if (len < 1e-3) continue;
+      const double nx = -dx[x] / len, ny = -dy[x] / len;
+      // Towards an occluding rim the surface turns like sqrt(distance): S read 1 and 4 px in is
+      // carried to the outline itself (2 S1 - S4), where the normal lies in the image plane.
+      // Without it the normal's slant at the first pixel reads as ambient light.
+      const int ix = static_cast<int>(std::lround(x - kProbe * nx)),
+                iy = static_cast<int>(std::lround(y - kProbe * ny));
+      if (ix < 0 || iy < 0 || ix >= mask.cols || iy >= mask.rows) continue;
+      if (mask.at<unsigned char>(iy, ix) == 0) continue;
+      const double s1 = s[x], s4 = shading.at<float>(iy, ix);
+      // A cliff: lit like a face up to its edge, where a rim would be darker than inside.
+      ++border;
+      if (s4 - s1 < kCliffRise && s1 > kCliffShading) continue;
+      rim.push_back({nx, ny, std::clamp(2 * s1 - s4, 0.0, 1.0)});
+    }
+  }
+  LightEstimate out;
+  // Too little outline to say anything of the lamp; or mostly cliffs, more than the trimmed fit
+  // below can leave out (a third).
+  if (rim.size() < 40 || 3 * rim.size() < 2 * border) return out;
+  // A thousand rim pixels are as good as all of them for three numbers, and cost a millisecond.
+  if (rim.size() > 1500) {
+    std::vector<RimSample> few;
+    const double step = static_cast<double>(rim.size()) / 1500;
+    for (double i = 0; i < static_cast<double>(rim.size()); i += step)
+      few.push_back(rim[static_cast<std::size_t>(i)]);
+    rim = std::move(few);
+  }
+  Fit fit = search_all(rim);
+  // Cliffs and pixels where the object meets another read the face's shading, not the rim's:
+  // the worst third of the residuals is left out and the lamp fitted again.
+  {
+    const double lx = std::sin(fit.tilt) * std::cos(fit.azimuth),
+                 ly = std::sin(fit.tilt) * std::sin(fit.azimuth);
+    std::vector<std::pair<double, std::size_t>> residual;
+    for (std::size_t i = 0; i < rim.size(); ++i) {
+      const double e = rim[i].s - (fit.ambient + (1 - fit.ambient) * predicted(rim[i], lx, ly));
+      residual.emplace_back(std::abs(e), i);
+    }
+    std::sort(residual.begin(), residual.end());
+    std::vector<RimSample> kept;
+    for (std::size_t i = 0; i < residual.size() * 2 / 3; ++i)
+      kept.push_back(rim[residual[i].second]);
+    rim = std::move(kept);
+  }
+  fit = search_all(rim);
+  out.direction = {std::sin(fit.tilt) * std::cos(fit.azimuth),
+                   std::sin(fit.tilt) * std::sin(fit.azimuth), std::cos(fit.tilt)};
+  out.ambient = fit.ambient;
+  out.samples = static_cast<int>(rim.size());
+  out.residual = std::sqrt(fit.error / static_cast<double>(rim.size()));
+  return out;
+}
+
+}  // namespace shadescan

@@ -1,0 +1,24 @@
+#pragma once
+// The lamp as the silhouette shows it. Where the outline is an occluding rim the surface normal
+// lies in the image plane, along the outline's outward normal, so the rim's shading is
+// S = ambient + (1 - ambient) max(0, n . L) with n known: the bright side of the rim points
+// towards the lamp, the dark side reads the ambient light alone. A kiosk lamp is off the lens
+// axis and the room adds light from everywhere; the eikonal solve assumes neither.
+
+#include <opencv2/core.hpp>
+
+namespace shadescan {
+
+struct LightEstimate {
+  cv::Vec3d direction{0, 0, 1};  // unit; x right, y down, z towards the camera
+  double ambient = 0;            // share of S that comes from everywhere, 0..0.9
+  int samples = 0;               // rim pixels the fit kept; 0: no estimate (direction on axis)
+  double residual = 0;           // RMS of S about the fit on those pixels
+};
+
+// shading: S = V / albedo (CV_32F, the paint's brightest point 1); mask: the object (CV_8U);
+// inside_by: distance_inside(mask). Cliffs (a plate's edge, where S is the face's) and pixels at
+// the frame's edge are outliers of the rim's law and are trimmed from the fit.
+LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by);
+
+}  // namespace shadescan
