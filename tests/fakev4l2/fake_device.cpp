@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -78,11 +79,45 @@ FakeBuffer::FakeBuffer(std::size_t size, std::uint32_t cookie) : length(size), o
     std::abort();
   }
   data = static_cast<unsigned char*>(mapped);
+  this->mapped = page_rounded(length);
 }
 
-FakeBuffer::~FakeBuffer() {
-  real::munmap(data, page_rounded(length));
-  real::close(memfd);
+FakeBuffer::~FakeBuffer() { detach(); }
+
+void FakeBuffer::detach() {
+  if (data != nullptr) real::munmap(data, mapped);
+  if (memfd >= 0) real::close(memfd);
+  data = nullptr;
+  mapped = 0;
+  memfd = -1;
+}
+
+int FakeBuffer::attach(int fd, std::size_t needed) {
+  struct stat wanted {};
+  if (fd < 0 || fstat(fd, &wanted) != 0) return -EINVAL;
+  struct stat current {};
+  if (memfd >= 0 && fstat(memfd, &current) == 0 && current.st_ino == wanted.st_ino &&
+      current.st_dev == wanted.st_dev) {
+    dmabuf_fd = fd;
+    return 0;
+  }
+  // A dma-buf's size is its file's size (st_size of a memfd, lseek(SEEK_END) of a real one).
+  const auto size = static_cast<std::size_t>(wanted.st_size);
+  if (size < needed) return -EINVAL;
+  const int held = fcntl(fd, F_DUPFD_CLOEXEC, 0);
+  if (held < 0) return -EINVAL;
+  void* memory = real::mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, held, 0);
+  if (memory == MAP_FAILED) {
+    real::close(held);
+    return -EINVAL;
+  }
+  detach();
+  memfd = held;
+  data = static_cast<unsigned char*>(memory);
+  mapped = size;
+  length = size;
+  dmabuf_fd = fd;
+  return 0;
 }
 
 FakeDevice::FakeDevice(int fd, FakeConfig config)
@@ -200,6 +235,7 @@ int FakeDevice::ioctl(unsigned long request, void* arg) {
     case VIDIOC_REQBUFS:
     case VIDIOC_QBUF:
     case VIDIOC_DQBUF:
+    case VIDIOC_EXPBUF:
     case VIDIOC_STREAMON:
     case VIDIOC_STREAMOFF:
       if (const int rc = queue_check(); rc != 0) return rc;
@@ -235,6 +271,8 @@ int FakeDevice::ioctl(unsigned long request, void* arg) {
       return querybuf(*static_cast<v4l2_buffer*>(arg));
     case VIDIOC_QBUF:
       return qbuf(*static_cast<v4l2_buffer*>(arg));
+    case VIDIOC_EXPBUF:
+      return expbuf(*static_cast<v4l2_exportbuffer*>(arg));
     case VIDIOC_DQBUF:
       return dqbuf(*static_cast<v4l2_buffer*>(arg), lock);
     case VIDIOC_STREAMON:
@@ -388,10 +426,11 @@ int FakeDevice::parm(v4l2_streamparm& parm, bool set) {
 }
 
 int FakeDevice::reqbufs(v4l2_requestbuffers& request) {
-  if (request.type != V4L2_BUF_TYPE_VIDEO_CAPTURE || request.memory != V4L2_MEMORY_MMAP) {
+  if (request.type != V4L2_BUF_TYPE_VIDEO_CAPTURE ||
+      (request.memory != V4L2_MEMORY_MMAP && request.memory != V4L2_MEMORY_DMABUF)) {
     return -EINVAL;
   }
-  request.capabilities = V4L2_BUF_CAP_SUPPORTS_MMAP;
+  request.capabilities = V4L2_BUF_CAP_SUPPORTS_MMAP | V4L2_BUF_CAP_SUPPORTS_DMABUF;
   // No cache hints (V4L2_BUF_CAP_SUPPORTS_MMAP_CACHE_HINTS): vb2 clears the memory flags asked.
   request.flags = 0;
   std::memset(request.reserved, 0, sizeof request.reserved);
@@ -402,9 +441,15 @@ int FakeDevice::reqbufs(v4l2_requestbuffers& request) {
   buffers_.clear();
   const std::uint32_t count = std::min<std::uint32_t>(request.count, 32);
   const std::size_t length = size_image(fourcc_, width_, height_);
+  memory_ = static_cast<v4l2_memory>(request.memory);
   for (std::uint32_t i = 0; i < count; ++i) {
-    buffers_.push_back(
-        std::make_unique<FakeBuffer>(length, static_cast<std::uint32_t>(i * page_rounded(length))));
+    if (memory_ == V4L2_MEMORY_DMABUF) {
+      buffers_.push_back(std::make_unique<FakeBuffer>());
+      buffers_.back()->length = length;
+    } else {
+      buffers_.push_back(std::make_unique<FakeBuffer>(
+          length, static_cast<std::uint32_t>(i * page_rounded(length))));
+    }
   }
   request.count = count;
   std::lock_guard lock(plug_.mutex);
@@ -416,8 +461,12 @@ void FakeDevice::describe(const FakeBuffer& buffer, std::uint32_t index, v4l2_bu
   std::memset(&out, 0, sizeof out);
   out.index = index;
   out.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  out.memory = V4L2_MEMORY_MMAP;
-  out.m.offset = buffer.offset;
+  out.memory = memory_;
+  if (memory_ == V4L2_MEMORY_DMABUF) {
+    out.m.fd = buffer.dmabuf_fd;
+  } else {
+    out.m.offset = buffer.offset;
+  }
   out.length = static_cast<std::uint32_t>(buffer.length);
   out.bytesused = buffer.bytesused;
   out.sequence = buffer.sequence;
@@ -438,20 +487,40 @@ int FakeDevice::querybuf(v4l2_buffer& buffer) {
 }
 
 int FakeDevice::qbuf(v4l2_buffer& buffer) {
-  if (buffer.type != V4L2_BUF_TYPE_VIDEO_CAPTURE || buffer.memory != V4L2_MEMORY_MMAP ||
+  if (buffer.type != V4L2_BUF_TYPE_VIDEO_CAPTURE || buffer.memory != memory_ ||
       buffer.index >= buffers_.size()) {
     return -EINVAL;
   }
   FakeBuffer& target = *buffers_[buffer.index];
   if (target.queued || target.done) return -EINVAL;
+  if (memory_ == V4L2_MEMORY_DMABUF) {
+    if (const int rc = target.attach(buffer.m.fd, size_image(fourcc_, width_, height_)); rc != 0)
+      return rc;
+  }
   target.queued = true;
   queued_.push_back(buffer.index);
   describe(target, buffer.index, buffer);
   return 0;
 }
 
+// vb2_core_expbuf: MMAP buffers only; the dma-buf outlives the buffer (REQBUFS(0) while
+// exported is fine), as libcamera's exportBuffers relies on.
+int FakeDevice::expbuf(v4l2_exportbuffer& request) {
+  if (request.type != V4L2_BUF_TYPE_VIDEO_CAPTURE || memory_ != V4L2_MEMORY_MMAP ||
+      request.index >= buffers_.size() || request.plane != 0 ||
+      (request.flags & ~(O_CLOEXEC | O_ACCMODE)) != 0) {
+    return -EINVAL;
+  }
+  const int fd = fcntl(buffers_[request.index]->memfd,
+                       (request.flags & O_CLOEXEC) ? F_DUPFD_CLOEXEC : F_DUPFD, 0);
+  if (fd < 0) return -errno;
+  request.fd = fd;
+  std::memset(request.reserved, 0, sizeof request.reserved);
+  return 0;
+}
+
 int FakeDevice::dqbuf(v4l2_buffer& buffer, std::unique_lock<std::mutex>& lock) {
-  if (buffer.type != V4L2_BUF_TYPE_VIDEO_CAPTURE || buffer.memory != V4L2_MEMORY_MMAP) {
+  if (buffer.type != V4L2_BUF_TYPE_VIDEO_CAPTURE || buffer.memory != memory_) {
     return -EINVAL;
   }
   const bool blocking = (fcntl(fd_, F_GETFL) & O_NONBLOCK) == 0;
@@ -576,7 +645,7 @@ void* FakeDevice::map_buffer(void* addr, std::size_t length, int prot, int flags
     return nullptr;
   }
   for (auto& buffer : buffers_) {
-    if (buffer->offset == static_cast<std::uint32_t>(offset) &&
+    if (memory_ == V4L2_MEMORY_MMAP && buffer->offset == static_cast<std::uint32_t>(offset) &&
         length <= page_rounded(buffer->length)) {
       void* mapped = real::mmap(addr, length, prot, flags, buffer->memfd, 0);
       if (mapped == MAP_FAILED) return nullptr;

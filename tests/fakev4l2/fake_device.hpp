@@ -46,12 +46,16 @@ PlugState& plug_state(const std::string& path);
 bool device_present(const FakeConfig& config);
 
 // A buffer's memory is a memfd, so the application's mmap is a real mapping of it and
-// munmap/close order does not matter, as with vb2.
+// munmap/close order does not matter, as with vb2. VIDIOC_EXPBUF hands out a dup of the memfd
+// as the buffer's dma-buf. A DMABUF buffer owns no memory: QBUF attaches the application's fd
+// (a dup of it, as vb2 holds a reference on the dma-buf) and frames are written through it.
 struct FakeBuffer {
-  int memfd = -1;
+  int memfd = -1;                 // MMAP: the memory; DMABUF: the attached dma-buf (or -1)
   unsigned char* data = nullptr;  // the driver's own mapping, to fill frames
+  std::size_t mapped = 0;         // the size of that mapping
   std::size_t length = 0;
   std::uint32_t offset = 0;  // the mmap cookie reported by QUERYBUF
+  int dmabuf_fd = -1;        // DMABUF: the application's fd at the last QBUF (QUERYBUF says it)
   bool queued = false;
   bool done = false;
   std::uint32_t bytesused = 0;
@@ -60,7 +64,12 @@ struct FakeBuffer {
   int user_mappings = 0;
 
   FakeBuffer(std::size_t length, std::uint32_t offset);
+  FakeBuffer() = default;  // a DMABUF slot
   ~FakeBuffer();
+  // DMABUF: takes the application's fd for this slot (keeps the current one if it is the same
+  // file). 0, or -EINVAL when it is not a mappable buffer of at least `needed` bytes.
+  int attach(int fd, std::size_t needed);
+  void detach();
   FakeBuffer(const FakeBuffer&) = delete;
   FakeBuffer& operator=(const FakeBuffer&) = delete;
 };
@@ -102,6 +111,7 @@ class FakeDevice {
   int reqbufs(v4l2_requestbuffers& request);
   int querybuf(v4l2_buffer& buffer);
   int qbuf(v4l2_buffer& buffer);
+  int expbuf(v4l2_exportbuffer& request);
   int dqbuf(v4l2_buffer& buffer, std::unique_lock<std::mutex>& lock);
   int streamon(const int& type);
   void streamoff_locked();
@@ -121,6 +131,7 @@ class FakeDevice {
   int height_ = 480;
   int fps_ = 30;
   std::vector<std::unique_ptr<FakeBuffer>> buffers_;
+  v4l2_memory memory_ = V4L2_MEMORY_MMAP;  // of the buffers REQBUFS made
   std::deque<std::uint32_t> queued_;
   std::deque<std::uint32_t> done_;
   std::vector<Payload> payloads_;
