@@ -6,6 +6,9 @@ add_library(fakev4l2 SHARED
   fake_config.cpp
   fake_frames.cpp
   fake_device.cpp
+  fake_media.cpp
+  fake_sysfs.cpp
+  user_copy.cpp
 )
 target_link_libraries(fakev4l2 PRIVATE ${OpenCV_LIBS} ${CMAKE_DL_LIBS} Threads::Threads
   shadescan_warnings)

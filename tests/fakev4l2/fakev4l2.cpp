@@ -1,14 +1,16 @@
 // libfakev4l2.so: a UVC-like V4L2 capture device behind the C library, for tests without cameras.
 //
 // Where it sits: this library is LD_PRELOADed and interposes the *libc entry points* an
-// application (or libv4l2) uses to talk to a device: open, open64, openat, openat64, the
-// fortified __open_2 family, the stat family (the node is a char device), fopen of the node's
-// sysfs uevent (v4l2-ctl reads it to learn the node's kind), close, ioctl, mmap, mmap64, munmap,
-// poll, select, read, and syscall() (libv4l2's v4l2_open/v4l2_ioctl issue raw
-// syscall(SYS_openat/SYS_ioctl/...) instead of the libc wrappers). Calls for any other path or fd
-// go to the real libc (dlsym RTLD_NEXT). Code that enters the kernel without libc (inline `syscall`
-// instructions, io_uring) bypasses the fake, and so does anything opening the path through another
-// name (symlinks, /proc/self/fd).
+// application (or libv4l2, or libcamera) uses to find and talk to a device: open, open64,
+// openat, openat64, the fortified __open_2 family, the stat family (the nodes are char devices),
+// access and faccessat, realpath, fopen and fopen64 (of the virtual sysfs files), opendir,
+// readdir, readdir64, rewinddir, dirfd and closedir (of the media devices directory), socket
+// (the uevent netlink socket, see below), close, ioctl, mmap, mmap64, munmap, poll, ppoll,
+// select, read, and syscall() (libv4l2's v4l2_open/v4l2_ioctl and libcamera's V4L2 open issue
+// raw syscall(SYS_openat/SYS_ioctl/...) instead of the libc wrappers). Calls for any other path
+// or fd go to the real libc (dlsym RTLD_NEXT). Code that enters the kernel without libc (inline
+// `syscall` instructions, io_uring) bypasses the fake, and so does anything opening the path
+// through another name (symlinks, /proc/self/fd).
 //
 // The fake's fd is a real eventfd (EFD_SEMAPHORE) whose count is the number of filled buffers,
 // so poll, select and epoll work unmodified; buffers are memfds that the intercepted mmap maps.
@@ -23,7 +25,7 @@
 //                                     320x240, 640x480, 1280x720; rates 60/30/15/10/5 fps
 //   FAKEV4L2_UNPLUG_AFTER=N           after the N-th dequeued frame of a plug-in the device is
 //                                     gone: ioctls and mmap fail ENODEV, poll says POLLERR|POLLHUP,
-//                                     open fails ENOENT
+//                                     open fails ENOENT; the media node and sysfs entries too
 //   FAKEV4L2_REPLUG_AFTER_MS=T        the path comes back T ms after an unplug (then the frame
 //                                     count restarts, so N/T script repeated unplug cycles)
 //   FAKEV4L2_STALL_AFTER=N            each open delivers N frames, then no more (poll times
@@ -36,22 +38,53 @@
 // Opened without O_NONBLOCK, DQBUF blocks until a frame is ready, as with a real driver.
 //
 // The kernel's own conformance suite, `v4l2-compliance -d /dev/video-fake0 -s` (v4l-utils
-// 1.22), passes: 54 tests, 0 failures (test_v4l2_ctl.cpp runs it). As a driver does, the fake
+// 1.22), passes: 52 tests, 0 failures (test_v4l2_ctl.cpp runs it). As a driver does, the fake
 // copies each ioctl argument in and out of the caller's memory (a bad pointer is EFAULT), keeps
 // per-device state that every open shares (format and rate, the priorities of VIDIOC_G/S_PRIORITY,
 // the buffer queue's owner: other opens get EBUSY), and wakes a blocking DQBUF at STREAMOFF. What
 // it leaves out, where a real uvcvideo camera differs:
 //   VIDIOC_CREATE_BUFS  the one warning: uvcvideo has it, no client of this project uses it
-//   USERPTR, DMABUF     "Not Supported" (uvcvideo has both), MMAP only
+//   USERPTR             "Not Supported" (uvcvideo has it); MMAP, and DMABUF import of the
+//                       buffers VIDIOC_EXPBUF exports (dups of the memfds; any mappable fd of
+//                       the frame's size is accepted). "DMABUF: Cannot test" without
+//                       --expbuf-device, as for uvcvideo
 //   controls, events    a camera without controls: QUERYCTRL is EINVAL, no V4L2_EVENT_CTRL
+//
+// libcamera (0.0.3, Debian 12) finds the camera with its own enumeration (test_cam.cpp runs
+// Debian's `cam` against it). libcamera prefers libudev, which needs udevd's database of
+// devices; the fake cannot provide that, so it refuses socket(AF_NETLINK, ...,
+// NETLINK_KOBJECT_UEVENT) (udev_monitor_new_from_netlink fails) and libcamera falls back to its
+// sysfs enumerator, which the fake answers (fake_sysfs.cpp): /sys/subsystem/media/devices lists
+// media99 when the kernel has no such directory; /dev/media99 is the media node (fake_media.cpp,
+// an eventfd like the video node, so lockf works) with uvcvideo's topology; /sys/dev/char/81:99
+// and 120:99 lead to a USB interface 9-1:1.0 whose device has idVendor 1d6b, idProduct fa4e,
+// removable, and firmware_node/path (the camera id is built from it). The kernel's name of the
+// video node, its DEVNAME, is video99: libcamera opens /dev/video99, which the fake answers
+// as FAKEV4L2_DEVICE (an alias, as a udev symlink would be). What differs from a real camera:
+//   hotplug             sysfs enumeration has none: libcamera learns of an unplug only from
+//                       failing ioctls, and of a replug only from a new CameraManager
+//   unplug while        the dead node stays readable and DQBUF says ENODEV, so libcamera's
+//   streaming           event loop calls DQBUF (and logs its failure) at every turn; a real
+//                       vb2 queue in error polls POLLERR only, which libcamera 0.0.3 ignores
+//                       (it spins without a word)
+//   V4L2 driver name    QUERYCAP says "fakev4l2"; the media node says "uvcvideo", as libcamera's
+//                       uvcvideo pipeline handler matches on it
+//   media graph         the camera terminal, one processing unit, the video node; no extension
+//                       units, and SETUP_LINK is EINVAL (every UVC link is immutable)
+//   sysfs               only the entries enumeration reads; /sys/dev/char/81:99/device holds
+//                       no media99 directory, so v4l2-compliance does not test the media node
+//   udev                a process under the fake cannot use libudev's uevent monitor at all
 
+#include <dirent.h>
 #include <dlfcn.h>
 #include <fcntl.h>
+#include <linux/netlink.h>
 #include <poll.h>
 #include <sys/eventfd.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <sys/select.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <sys/sysmacros.h>
@@ -59,16 +92,23 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "fake_config.hpp"
 #include "fake_device.hpp"
+#include "fake_media.hpp"
+#include "fake_sysfs.hpp"
 #include "real_libc.hpp"
+#include "user_copy.hpp"
 
 namespace shadescan::fakev4l2 {
 namespace {
@@ -87,6 +127,7 @@ struct Mapping {
 struct Registry {
   std::mutex mutex;
   std::map<int, std::shared_ptr<FakeDevice>> devices;
+  std::map<int, std::shared_ptr<FakeMedia>> media;
   std::map<void*, Mapping> mappings;
 };
 
@@ -103,13 +144,65 @@ std::shared_ptr<FakeDevice> find_device(int fd) {
   return it == reg.devices.end() ? nullptr : it->second;
 }
 
+std::shared_ptr<FakeMedia> find_media(int fd) {
+  if (fd < 0) return nullptr;
+  Registry& reg = registry();
+  std::lock_guard lock(reg.mutex);
+  const auto it = reg.media.find(fd);
+  return it == reg.media.end() ? nullptr : it->second;
+}
+
 bool is_fake_path(const char* path, const FakeConfig& config) {
-  return path != nullptr && !config.device.empty() && config.device == path;
+  return path != nullptr && !config.device.empty() &&
+         (config.device == path || std::strcmp(path, kVideoNode) == 0);
+}
+
+bool is_media_path(const char* path) {
+  return path != nullptr && std::strcmp(path, kMediaNode) == 0 && fake_active();
+}
+
+// A virtual sysfs file's text behind a real fd (a memfd), so read, fstat and fdopen work.
+int open_text(const std::string& text, int flags) {
+  const int fd = memfd_create("fakev4l2-sysfs", (flags & O_CLOEXEC) ? MFD_CLOEXEC : 0);
+  if (fd < 0) return -1;
+  if (write(fd, text.data(), text.size()) != static_cast<ssize_t>(text.size()) ||
+      lseek(fd, 0, SEEK_SET) != 0) {
+    real::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// The media node: an eventfd too (lockf works on it, as libcamera's lock of the media device
+// needs), shared nothing with the video node but the plug state.
+int open_media(int flags) {
+  const FakeConfig config = read_fake_config();
+  if (!device_present(config)) {
+    errno = ENOENT;
+    return -1;
+  }
+  const int fd = eventfd(0, (flags & O_CLOEXEC) ? EFD_CLOEXEC : 0);
+  if (fd < 0) return -1;
+  auto media = std::make_shared<FakeMedia>(config);
+  Registry& reg = registry();
+  std::lock_guard lock(reg.mutex);
+  reg.media[fd] = std::move(media);
+  return fd;
 }
 
 // Returns -2 when the path is not the fake device (caller forwards), else the fd or -1.
 int open_fake(const char* path, int flags) {
   if (path == nullptr || std::getenv("FAKEV4L2_DEVICE") == nullptr) return -2;
+  if (is_media_path(path)) return open_media(flags);
+  bool ours = false;
+  if (const auto node = sysfs_lookup(path, &ours)) {
+    if (node->directory || (flags & O_ACCMODE) != O_RDONLY) {
+      errno = node->directory ? EISDIR : EACCES;
+      return -1;
+    }
+    return open_text(node->content, flags);
+  }
+  if (ours) return -1;  // errno: ENOENT
   FakeConfig config = read_fake_config();
   if (!is_fake_path(path, config)) return -2;
   if (!device_present(config)) {
@@ -133,6 +226,7 @@ int close_fake(int fd) {
   {
     Registry& reg = registry();
     std::lock_guard lock(reg.mutex);
+    if (reg.media.erase(fd) != 0) return real::close(fd);
     const auto it = reg.devices.find(fd);
     if (it == reg.devices.end()) return -2;
     device = std::move(it->second);
@@ -143,27 +237,9 @@ int close_fake(int fd) {
 }
 
 // The kernel's video_usercopy: the argument is copied in (for _IOC_WRITE) and out (for
-// _IOC_READ) of the caller's memory, and a pointer that cannot be read or written is EFAULT, not
-// a crash inside the driver (v4l2-compliance passes NULL on purpose). process_vm_readv and
-// process_vm_writev are the copies that fail with EFAULT as copy_from_user does.
-int user_copy(void* to, const void* from, std::size_t size, bool in) {
-  iovec local{in ? to : const_cast<void*>(from), size};
-  iovec remote{in ? const_cast<void*>(from) : to, size};
-  const int saved = errno;
-  const ssize_t n = in ? process_vm_readv(getpid(), &local, 1, &remote, 1, 0)
-                       : process_vm_writev(getpid(), &local, 1, &remote, 1, 0);
-  const int why = errno;
-  errno = saved;
-  if (n == static_cast<ssize_t>(size)) return 0;
-  if (n < 0 && why != EFAULT && remote.iov_base != nullptr) {
-    // A sandbox without these calls (seccomp, ENOSYS): a plain copy, NULL still refused.
-    std::memcpy(to, from, size);
-    return 0;
-  }
-  return -EFAULT;
-}
-
-int ioctl_fake(const std::shared_ptr<FakeDevice>& device, unsigned long request, void* arg) {
+// _IOC_READ) of the caller's memory, and a pointer that cannot be read or written is EFAULT.
+template <typename Target>
+int ioctl_fake(const std::shared_ptr<Target>& device, unsigned long request, void* arg) {
   const std::size_t size = _IOC_SIZE(request);
   alignas(16) unsigned char copy[1024] = {};
   int rc = 0;
@@ -216,49 +292,112 @@ short fake_error_events(int fd) {
   return device ? device->error_events() : 0;
 }
 
-// What stat says about the device node: a character device of the V4L2 major (81).
-bool stat_fake(const char* path, int fd, struct stat* out) {
+// What stat says about the fake's paths and fds: the video and media nodes are character
+// devices with the fake's numbers (enumeration maps the number to sysfs), the virtual sysfs
+// entries are files, directories and (for lstat) links. False: not the fake's, forward.
+bool stat_fake(const char* path, int fd, struct stat* out, bool no_follow = false) {
+  mode_t mode = S_IFCHR | 0660;
+  dev_t rdev = 0;
   if (path != nullptr) {
-    if (std::getenv("FAKEV4L2_DEVICE") == nullptr) return false;
-    const FakeConfig config = read_fake_config();
-    if (!is_fake_path(path, config)) return false;
-    if (!device_present(config)) {
+    if (!fake_active()) return false;
+    bool present = true;
+    if (is_media_path(path)) {
+      present = camera_present();
+      rdev = makedev(kMediaMajor, kMediaMinor);
+    } else if (const FakeConfig config = read_fake_config(); is_fake_path(path, config)) {
+      present = device_present(config);
+      rdev = makedev(kVideoMajor, kVideoMinor);
+    } else if (no_follow && sysfs_is_link(path)) {
+      mode = S_IFLNK | 0777;
+    } else {
+      bool ours = false;
+      const auto node = sysfs_lookup(path, &ours);
+      if (!node) return ours;  // ours: errno is ENOENT
+      mode = node->directory ? S_IFDIR | 0755 : S_IFREG | 0444;
+    }
+    if (!present) {
       errno = ENOENT;
       return true;
     }
-  } else if (!find_device(fd)) {
+  } else if (find_device(fd)) {
+    rdev = makedev(kVideoMajor, kVideoMinor);
+  } else if (find_media(fd)) {
+    rdev = makedev(kMediaMajor, kMediaMinor);
+  } else {
     return false;
   }
   std::memset(out, 0, sizeof *out);
-  out->st_mode = S_IFCHR | 0660;
-  out->st_rdev = makedev(81, 99);
+  out->st_mode = mode;
+  out->st_rdev = rdev;
   out->st_nlink = 1;
   out->st_blksize = 4096;
+  if (S_ISREG(mode)) out->st_size = 4096;  // what sysfs says of every attribute
   errno = 0;
   return true;
 }
 
-// v4l2-ctl learns a node's kind from sysfs (mi_media_detect_type reads DEVNAME from uevent).
-constexpr char kUeventPath[] = "/sys/dev/char/81:99/uevent";
-constexpr char kUevent[] = "MAJOR=81\nMINOR=99\nDEVNAME=video99\n";
-
-bool is_fake_uevent(const char* path) {
-  return path != nullptr && std::getenv("FAKEV4L2_DEVICE") != nullptr &&
-         std::strcmp(path, kUeventPath) == 0;
-}
-
-// A real fd (not fmemopen): libstdc++'s ifstream reads the FILE's descriptor directly.
-FILE* open_uevent() {
-  const int fd = memfd_create("fakev4l2-uevent", MFD_CLOEXEC);
-  if (fd < 0) return nullptr;
-  if (write(fd, kUevent, sizeof kUevent - 1) != static_cast<ssize_t>(sizeof kUevent - 1) ||
-      lseek(fd, 0, SEEK_SET) != 0) {
-    real::close(fd);
+FILE* fopen_sysfs(const char* path, const char* mode, bool* ours) {
+  const auto node = sysfs_lookup(path, ours);
+  if (!node) return nullptr;
+  if (node->directory || mode[0] != 'r' || std::strchr(mode, '+') != nullptr) {
+    errno = node->directory ? EISDIR : EACCES;
     return nullptr;
   }
+  // A real fd (not fmemopen): libstdc++'s ifstream reads the FILE's descriptor directly.
+  const int fd = open_text(node->content, O_CLOEXEC);
+  if (fd < 0) return nullptr;
   FILE* file = fdopen(fd, "r");
   if (file == nullptr) real::close(fd);
   return file;
+}
+
+// The sysfs media device directory the enumeration lists when the kernel has none: the media
+// node's entry while the camera is plugged in. Only the fake's own functions see this DIR.
+struct FakeDir {
+  std::vector<std::string> names;
+  std::size_t position = 0;
+  dirent64 entry{};
+
+  dirent64* next() {
+    if (position >= names.size()) return nullptr;
+    std::memset(&entry, 0, sizeof entry);
+    entry.d_ino = 1000 + position;
+    entry.d_off = static_cast<off64_t>(position + 1);
+    entry.d_reclen = sizeof entry;
+    const std::string& name = names[position++];
+    entry.d_type = name[0] == '.' ? DT_DIR : DT_LNK;  // bus entries are links to the devices
+    std::snprintf(entry.d_name, sizeof entry.d_name, "%s", name.c_str());
+    return &entry;
+  }
+};
+
+std::map<DIR*, std::unique_ptr<FakeDir>>& fake_dirs() {
+  static auto* dirs = new std::map<DIR*, std::unique_ptr<FakeDir>>;  // never destroyed
+  return *dirs;
+}
+
+DIR* open_fake_dir() {
+  auto dir = std::make_unique<FakeDir>();
+  dir->names = {".", ".."};
+  if (camera_present()) dir->names.push_back("media99");
+  DIR* handle = reinterpret_cast<DIR*>(dir.get());
+  Registry& reg = registry();
+  std::lock_guard lock(reg.mutex);
+  fake_dirs()[handle] = std::move(dir);
+  return handle;
+}
+
+FakeDir* find_fake_dir(DIR* handle) {
+  Registry& reg = registry();
+  std::lock_guard lock(reg.mutex);
+  const auto it = fake_dirs().find(handle);
+  return it == fake_dirs().end() ? nullptr : it->second.get();
+}
+
+bool close_fake_dir(DIR* handle) {
+  Registry& reg = registry();
+  std::lock_guard lock(reg.mutex);
+  return fake_dirs().erase(handle) != 0;
 }
 
 int stat_result() { return errno == 0 ? 0 : -1; }
@@ -397,6 +536,7 @@ int ioctl(int fd, unsigned long request, ...) noexcept {
   void* arg = va_arg(args, void*);
   va_end(args);
   if (const auto device = find_device(fd)) return ioctl_fake(device, request, arg);
+  if (const auto media = find_media(fd)) return ioctl_fake(media, request, arg);
   return real::ioctl(fd, request, arg);
 }
 
@@ -416,11 +556,103 @@ int munmap(void* addr, std::size_t length) noexcept {
 
 FILE* fopen(const char* path, const char* mode) {
   static const auto fn = next_symbol<FILE* (*)(const char*, const char*)>("fopen");
-  return is_fake_uevent(path) ? open_uevent() : fn(path, mode);
+  bool ours = false;
+  FILE* fake = fopen_sysfs(path, mode, &ours);
+  return fake != nullptr || ours ? fake : fn(path, mode);
 }
 FILE* fopen64(const char* path, const char* mode) {
   static const auto fn = next_symbol<FILE* (*)(const char*, const char*)>("fopen64");
-  return is_fake_uevent(path) ? open_uevent() : fn(path, mode);
+  bool ours = false;
+  FILE* fake = fopen_sysfs(path, mode, &ours);
+  return fake != nullptr || ours ? fake : fn(path, mode);
+}
+
+int access(const char* path, int mode) noexcept {
+  static const auto fn = next_symbol<int (*)(const char*, int)>("access");
+  struct stat ignored;
+  if (stat_fake(path, -1, &ignored)) return stat_result();
+  return fn(path, mode);
+}
+int faccessat(int dirfd, const char* path, int mode, int flags) noexcept {
+  static const auto fn = next_symbol<int (*)(int, const char*, int, int)>("faccessat");
+  struct stat ignored;
+  // glibc declares path nonnull.
+  if (path[0] == '/' && stat_fake(path, -1, &ignored)) return stat_result();
+  return fn(dirfd, path, mode, flags);
+}
+
+char* realpath(const char* path, char* resolved) noexcept {
+  static const auto fn = next_symbol<char* (*)(const char*, char*)>("realpath");
+  std::optional<std::string> fake;
+  bool ours = false;
+  if (path != nullptr && fake_active()) {
+    struct stat ignored;
+    const bool node = is_media_path(path) || is_fake_path(path, read_fake_config());
+    if (node && stat_fake(path, -1, &ignored)) {
+      ours = true;
+      if (stat_result() == 0) fake = path;
+    } else if (!node) {
+      fake = sysfs_realpath(path, &ours);
+    }
+  }
+  if (!ours) return fn(path, resolved);
+  if (!fake) return nullptr;  // errno: ENOENT
+  if (resolved == nullptr) return strdup(fake->c_str());
+  std::snprintf(resolved, PATH_MAX, "%s", fake->c_str());
+  return resolved;
+}
+
+DIR* opendir(const char* path) {
+  static const auto fn = next_symbol<DIR* (*)(const char*)>("opendir");
+  DIR* dir = fn(path);
+  if (dir != nullptr || errno != ENOENT || !fake_active() ||
+      std::strcmp(path, kMediaDevicesDir) != 0) {
+    return dir;
+  }
+  return open_fake_dir();
+}
+struct dirent64* readdir64(DIR* dir) {
+  static const auto fn = next_symbol<struct dirent64* (*)(DIR*)>("readdir64");
+  if (FakeDir* fake = find_fake_dir(dir)) return fake->next();
+  return fn(dir);
+}
+// On x86-64 struct dirent is struct dirent64; glibc exports both names.
+struct dirent* readdir(DIR* dir) {
+  static const auto fn = next_symbol<struct dirent* (*)(DIR*)>("readdir");
+  if (FakeDir* fake = find_fake_dir(dir)) return reinterpret_cast<struct dirent*>(fake->next());
+  return fn(dir);
+}
+void rewinddir(DIR* dir) {
+  static const auto fn = next_symbol<void (*)(DIR*)>("rewinddir");
+  if (FakeDir* fake = find_fake_dir(dir)) {
+    fake->position = 0;
+    return;
+  }
+  fn(dir);
+}
+int dirfd(DIR* dir) noexcept {
+  static const auto fn = next_symbol<int (*)(DIR*)>("dirfd");
+  if (find_fake_dir(dir) != nullptr) {
+    errno = ENOTSUP;  // no real directory behind it
+    return -1;
+  }
+  return fn(dir);
+}
+int closedir(DIR* dir) {
+  static const auto fn = next_symbol<int (*)(DIR*)>("closedir");
+  if (close_fake_dir(dir)) return 0;
+  return fn(dir);
+}
+
+// Without a uevent socket libudev cannot be used, and libcamera enumerates through sysfs,
+// which the fake can answer (udev's database of devices it cannot).
+int socket(int domain, int type, int protocol) noexcept {
+  static const auto fn = next_symbol<int (*)(int, int, int)>("socket");
+  if (domain == AF_NETLINK && protocol == NETLINK_KOBJECT_UEVENT && fake_active()) {
+    errno = EPROTONOSUPPORT;
+    return -1;
+  }
+  return fn(domain, type, protocol);
 }
 
 int stat(const char* path, struct stat* out) noexcept {
@@ -428,7 +660,7 @@ int stat(const char* path, struct stat* out) noexcept {
   return real::fstatat(AT_FDCWD, path, out, 0);
 }
 int lstat(const char* path, struct stat* out) noexcept {
-  if (stat_fake(path, -1, out)) return stat_result();
+  if (stat_fake(path, -1, out, true)) return stat_result();
   return real::fstatat(AT_FDCWD, path, out, AT_SYMLINK_NOFOLLOW);
 }
 int fstat(int fd, struct stat* out) noexcept {
@@ -437,7 +669,9 @@ int fstat(int fd, struct stat* out) noexcept {
 }
 int fstatat(int dirfd, const char* path, struct stat* out, int flags) noexcept {
   // glibc declares path nonnull.
-  if (path[0] == '/' && stat_fake(path, -1, out)) return stat_result();
+  if (path[0] == '/' && stat_fake(path, -1, out, (flags & AT_SYMLINK_NOFOLLOW) != 0)) {
+    return stat_result();
+  }
   if ((flags & AT_EMPTY_PATH) && path[0] == '\0' && stat_fake(nullptr, dirfd, out)) {
     return stat_result();
   }
@@ -469,6 +703,22 @@ int poll(pollfd* fds, nfds_t count, int timeout) {
   bool any_error = false;
   for (nfds_t i = 0; i < count; ++i) any_error |= fake_error_events(fds[i].fd) != 0;
   const int rc = real::poll(fds, count, any_error ? 0 : timeout);
+  if (rc < 0) return rc;
+  int ready = 0;
+  for (nfds_t i = 0; i < count; ++i) {
+    if (const short errors = fake_error_events(fds[i].fd)) fds[i].revents |= errors;
+    if (fds[i].revents != 0) ++ready;
+  }
+  return ready;
+}
+
+int ppoll(pollfd* fds, nfds_t count, const timespec* timeout, const sigset_t* mask) {
+  static const auto fn =
+      next_symbol<int (*)(pollfd*, nfds_t, const timespec*, const sigset_t*)>("ppoll");
+  bool any_error = false;
+  for (nfds_t i = 0; i < count; ++i) any_error |= fake_error_events(fds[i].fd) != 0;
+  const timespec zero{0, 0};
+  const int rc = fn(fds, count, any_error ? &zero : timeout, mask);
   if (rc < 0) return rc;
   int ready = 0;
   for (nfds_t i = 0; i < count; ++i) {
@@ -530,6 +780,9 @@ long syscall(long number, ...) noexcept {
     case SYS_ioctl:
       if (const auto device = find_device(static_cast<int>(a[0]))) {
         return ioctl_fake(device, static_cast<unsigned long>(a[1]), reinterpret_cast<void*>(a[2]));
+      }
+      if (const auto media = find_media(static_cast<int>(a[0]))) {
+        return ioctl_fake(media, static_cast<unsigned long>(a[1]), reinterpret_cast<void*>(a[2]));
       }
       break;
     case SYS_mmap:
