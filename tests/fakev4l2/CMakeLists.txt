@@ -1,5 +1,5 @@
 # libfakev4l2.so: the LD_PRELOAD fake UVC camera (see fakev4l2.cpp), and tests that drive it
-# with the real v4l2-ctl.
+# with the real v4l2-ctl, v4l2-compliance and libcamera's cam.
 find_package(Threads REQUIRED)
 add_library(fakev4l2 SHARED
   fakev4l2.cpp
@@ -24,7 +24,7 @@ set_target_properties(fakev4l2 PROPERTIES CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/fakev4l2
   VISIBILITY_INLINES_HIDDEN ON)
 
-# Tests: the real v4l2-ctl against the fake, and the fake's own fault script.
+# Tests: the real v4l2-ctl and cam against the fake, and the fake's own fault script.
 file(GLOB fakev4l2_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${fakev4l2_tests})
   get_filename_component(name ${src} NAME_WE)
