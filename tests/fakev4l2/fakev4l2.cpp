@@ -91,6 +91,7 @@
 #include <sys/uio.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdarg>
@@ -113,9 +114,87 @@
 namespace shadescan::fakev4l2 {
 namespace {
 
+// The real libc functions, resolved when the fake is loaded rather than at their first call:
+// dlsym takes the dynamic loader's lock, and a thread that calls a wrapper for the first time
+// while another thread is inside dlopen would deadlock (liblttng-ust, loaded with libcamera,
+// opens sockets from a thread its constructor starts, under dlopen). A call before the fake's
+// own initialisation resolves the function then.
 template <typename Fn>
-Fn next_symbol(const char* name) {
-  return reinterpret_cast<Fn>(dlsym(RTLD_NEXT, name));
+class Next {
+ public:
+  constexpr explicit Next(const char* name) : name_(name) {}
+
+  template <typename... Args>
+  auto operator()(Args... args) const {
+    return get()(args...);
+  }
+
+  Fn get() const {
+    Fn fn = fn_.load(std::memory_order_acquire);
+    if (fn == nullptr) {
+      fn = reinterpret_cast<Fn>(dlsym(RTLD_NEXT, name_));
+      fn_.store(fn, std::memory_order_release);
+    }
+    return fn;
+  }
+
+ private:
+  const char* name_;
+  mutable std::atomic<Fn> fn_{nullptr};
+};
+
+constinit const Next<int (*)(const char*, int, ...)> next_open{"open"};
+constinit const Next<int (*)(int, const char*, int, ...)> next_openat{"openat"};
+constinit const Next<int (*)(int)> next_close{"close"};
+constinit const Next<int (*)(int, unsigned long, ...)> next_ioctl{"ioctl"};
+constinit const Next<void* (*)(void*, std::size_t, int, int, int, off_t)> next_mmap{"mmap"};
+constinit const Next<int (*)(void*, std::size_t)> next_munmap{"munmap"};
+constinit const Next<int (*)(pollfd*, nfds_t, int)> next_poll{"poll"};
+constinit const Next<int (*)(int, fd_set*, fd_set*, fd_set*, timeval*)> next_select{"select"};
+constinit const Next<ssize_t (*)(int, void*, std::size_t)> next_read{"read"};
+constinit const Next<int (*)(int, const char*, struct stat*, int)> next_fstatat{"fstatat"};
+constinit const Next<long (*)(long, ...)> next_syscall{"syscall"};
+constinit const Next<FILE* (*)(const char*, const char*)> next_fopen{"fopen"};
+constinit const Next<FILE* (*)(const char*, const char*)> next_fopen64{"fopen64"};
+constinit const Next<int (*)(const char*, int)> next_access{"access"};
+constinit const Next<int (*)(int, const char*, int, int)> next_faccessat{"faccessat"};
+constinit const Next<char* (*)(const char*, char*)> next_realpath{"realpath"};
+constinit const Next<DIR* (*)(const char*)> next_opendir{"opendir"};
+constinit const Next<struct dirent64* (*)(DIR*)> next_readdir64{"readdir64"};
+constinit const Next<struct dirent* (*)(DIR*)> next_readdir{"readdir"};
+constinit const Next<void (*)(DIR*)> next_rewinddir{"rewinddir"};
+constinit const Next<int (*)(DIR*)> next_dirfd{"dirfd"};
+constinit const Next<int (*)(DIR*)> next_closedir{"closedir"};
+constinit const Next<int (*)(int, int, int)> next_socket{"socket"};
+constinit const Next<int (*)(pollfd*, nfds_t, const timespec*, const sigset_t*)> next_ppoll{
+    "ppoll"};
+
+// Constant-initialised above (no dynamic initialisation to run late), resolved here.
+__attribute__((constructor)) void resolve_next() {
+  next_open.get();
+  next_openat.get();
+  next_close.get();
+  next_ioctl.get();
+  next_mmap.get();
+  next_munmap.get();
+  next_poll.get();
+  next_select.get();
+  next_read.get();
+  next_fstatat.get();
+  next_syscall.get();
+  next_fopen.get();
+  next_fopen64.get();
+  next_access.get();
+  next_faccessat.get();
+  next_realpath.get();
+  next_opendir.get();
+  next_readdir64.get();
+  next_readdir.get();
+  next_rewinddir.get();
+  next_dirfd.get();
+  next_closedir.get();
+  next_socket.get();
+  next_ppoll.get();
 }
 
 struct Mapping {
@@ -411,47 +490,47 @@ mode_t mode_argument(int flags, va_list args) {
 namespace real {
 
 int open(const char* path, int flags, mode_t mode) {
-  static const auto fn = next_symbol<int (*)(const char*, int, ...)>("open");
+  const auto& fn = next_open;
   return fn(path, flags, mode);
 }
 int openat(int dirfd, const char* path, int flags, mode_t mode) {
-  static const auto fn = next_symbol<int (*)(int, const char*, int, ...)>("openat");
+  const auto& fn = next_openat;
   return fn(dirfd, path, flags, mode);
 }
 int close(int fd) {
-  static const auto fn = next_symbol<int (*)(int)>("close");
+  const auto& fn = next_close;
   return fn(fd);
 }
 int ioctl(int fd, unsigned long request, void* arg) {
-  static const auto fn = next_symbol<int (*)(int, unsigned long, ...)>("ioctl");
+  const auto& fn = next_ioctl;
   return fn(fd, request, arg);
 }
 void* mmap(void* addr, std::size_t length, int prot, int flags, int fd, off_t offset) {
-  static const auto fn = next_symbol<void* (*)(void*, std::size_t, int, int, int, off_t)>("mmap");
+  const auto& fn = next_mmap;
   return fn(addr, length, prot, flags, fd, offset);
 }
 int munmap(void* addr, std::size_t length) {
-  static const auto fn = next_symbol<int (*)(void*, std::size_t)>("munmap");
+  const auto& fn = next_munmap;
   return fn(addr, length);
 }
 int poll(pollfd* fds, nfds_t count, int timeout) {
-  static const auto fn = next_symbol<int (*)(pollfd*, nfds_t, int)>("poll");
+  const auto& fn = next_poll;
   return fn(fds, count, timeout);
 }
 int select(int nfds, fd_set* readfds, fd_set* writefds, fd_set* exceptfds, timeval* timeout) {
-  static const auto fn = next_symbol<int (*)(int, fd_set*, fd_set*, fd_set*, timeval*)>("select");
+  const auto& fn = next_select;
   return fn(nfds, readfds, writefds, exceptfds, timeout);
 }
 ssize_t read(int fd, void* buffer, std::size_t count) {
-  static const auto fn = next_symbol<ssize_t (*)(int, void*, std::size_t)>("read");
+  const auto& fn = next_read;
   return fn(fd, buffer, count);
 }
 int fstatat(int dirfd, const char* path, struct stat* out, int flags) {
-  static const auto fn = next_symbol<int (*)(int, const char*, struct stat*, int)>("fstatat");
+  const auto& fn = next_fstatat;
   return fn(dirfd, path, out, flags);
 }
 long syscall6(long number, long a, long b, long c, long d, long e, long f) {
-  static const auto fn = next_symbol<long (*)(long, ...)>("syscall");
+  const auto& fn = next_syscall;
   return fn(number, a, b, c, d, e, f);
 }
 
@@ -555,26 +634,26 @@ int munmap(void* addr, std::size_t length) noexcept {
 }
 
 FILE* fopen(const char* path, const char* mode) {
-  static const auto fn = next_symbol<FILE* (*)(const char*, const char*)>("fopen");
+  const auto& fn = next_fopen;
   bool ours = false;
   FILE* fake = fopen_sysfs(path, mode, &ours);
   return fake != nullptr || ours ? fake : fn(path, mode);
 }
 FILE* fopen64(const char* path, const char* mode) {
-  static const auto fn = next_symbol<FILE* (*)(const char*, const char*)>("fopen64");
+  const auto& fn = next_fopen64;
   bool ours = false;
   FILE* fake = fopen_sysfs(path, mode, &ours);
   return fake != nullptr || ours ? fake : fn(path, mode);
 }
 
 int access(const char* path, int mode) noexcept {
-  static const auto fn = next_symbol<int (*)(const char*, int)>("access");
+  const auto& fn = next_access;
   struct stat ignored;
   if (stat_fake(path, -1, &ignored)) return stat_result();
   return fn(path, mode);
 }
 int faccessat(int dirfd, const char* path, int mode, int flags) noexcept {
-  static const auto fn = next_symbol<int (*)(int, const char*, int, int)>("faccessat");
+  const auto& fn = next_faccessat;
   struct stat ignored;
   // glibc declares path nonnull.
   if (path[0] == '/' && stat_fake(path, -1, &ignored)) return stat_result();
@@ -582,7 +661,7 @@ int faccessat(int dirfd, const char* path, int mode, int flags) noexcept {
 }
 
 char* realpath(const char* path, char* resolved) noexcept {
-  static const auto fn = next_symbol<char* (*)(const char*, char*)>("realpath");
+  const auto& fn = next_realpath;
   std::optional<std::string> fake;
   bool ours = false;
   if (path != nullptr && fake_active()) {
@@ -603,7 +682,7 @@ char* realpath(const char* path, char* resolved) noexcept {
 }
 
 DIR* opendir(const char* path) {
-  static const auto fn = next_symbol<DIR* (*)(const char*)>("opendir");
+  const auto& fn = next_opendir;
   DIR* dir = fn(path);
   if (dir != nullptr || errno != ENOENT || !fake_active() ||
       std::strcmp(path, kMediaDevicesDir) != 0) {
@@ -612,18 +691,18 @@ DIR* opendir(const char* path) {
   return open_fake_dir();
 }
 struct dirent64* readdir64(DIR* dir) {
-  static const auto fn = next_symbol<struct dirent64* (*)(DIR*)>("readdir64");
+  const auto& fn = next_readdir64;
   if (FakeDir* fake = find_fake_dir(dir)) return fake->next();
   return fn(dir);
 }
 // On x86-64 struct dirent is struct dirent64; glibc exports both names.
 struct dirent* readdir(DIR* dir) {
-  static const auto fn = next_symbol<struct dirent* (*)(DIR*)>("readdir");
+  const auto& fn = next_readdir;
   if (FakeDir* fake = find_fake_dir(dir)) return reinterpret_cast<struct dirent*>(fake->next());
   return fn(dir);
 }
 void rewinddir(DIR* dir) {
-  static const auto fn = next_symbol<void (*)(DIR*)>("rewinddir");
+  const auto& fn = next_rewinddir;
   if (FakeDir* fake = find_fake_dir(dir)) {
     fake->position = 0;
     return;
@@ -631,7 +710,7 @@ void rewinddir(DIR* dir) {
   fn(dir);
 }
 int dirfd(DIR* dir) noexcept {
-  static const auto fn = next_symbol<int (*)(DIR*)>("dirfd");
+  const auto& fn = next_dirfd;
   if (find_fake_dir(dir) != nullptr) {
     errno = ENOTSUP;  // no real directory behind it
     return -1;
@@ -639,7 +718,7 @@ int dirfd(DIR* dir) noexcept {
   return fn(dir);
 }
 int closedir(DIR* dir) {
-  static const auto fn = next_symbol<int (*)(DIR*)>("closedir");
+  const auto& fn = next_closedir;
   if (close_fake_dir(dir)) return 0;
   return fn(dir);
 }
@@ -647,7 +726,7 @@ int closedir(DIR* dir) {
 // Without a uevent socket libudev cannot be used, and libcamera enumerates through sysfs,
 // which the fake can answer (udev's database of devices it cannot).
 int socket(int domain, int type, int protocol) noexcept {
-  static const auto fn = next_symbol<int (*)(int, int, int)>("socket");
+  const auto& fn = next_socket;
   if (domain == AF_NETLINK && protocol == NETLINK_KOBJECT_UEVENT && fake_active()) {
     errno = EPROTONOSUPPORT;
     return -1;
@@ -713,8 +792,7 @@ int poll(pollfd* fds, nfds_t count, int timeout) {
 }
 
 int ppoll(pollfd* fds, nfds_t count, const timespec* timeout, const sigset_t* mask) {
-  static const auto fn =
-      next_symbol<int (*)(pollfd*, nfds_t, const timespec*, const sigset_t*)>("ppoll");
+  const auto& fn = next_ppoll;
   bool any_error = false;
   for (nfds_t i = 0; i < count; ++i) any_error |= fake_error_events(fds[i].fd) != 0;
   const timespec zero{0, 0};
