@@ -33,7 +33,18 @@ void print_listing(const CameraListing& listing) {
   } else if (listing.libcamera.empty()) {
     std::cout << "  none found\n";
   }
-  for (const std::string& id : listing.libcamera) std::cout << "  " << id << '\n';
+  for (const LibcameraListing& camera : listing.libcamera) {
+    std::cout << "  " << camera.id;
+    if (!camera.model.empty()) std::cout << ": " << camera.model;
+    std::cout << '\n';
+    if (camera.formats.empty()) std::cout << "    no formats listed\n";
+    for (const LibcameraFormat& format : camera.formats) {
+      std::cout << "    " << format.pixel_format;
+      for (const FrameSize& size : format.sizes)
+        std::cout << ' ' << size.width << 'x' << size.height;
+      std::cout << '\n';
+    }
+  }
   if (listing.v4l2.empty() && listing.libcamera.empty()) {
     std::cout << "No camera found: plug in a UVC camera, or check /dev/video* permissions "
                  "(group video).\n";

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 
 #include <libcamera/camera.h>
+#include <libcamera/property_ids.h>
+#include <libcamera/stream.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -22,6 +24,27 @@ int node_number(const std::string& name) {
   return digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)
              ? -1
              : std::atoi(digits.c_str());
+}
+
+// The formats of the stream a viewfinder would get: what the daemon's source can ask for.
+// generateConfiguration needs no acquire(), so a camera in use elsewhere is listed too.
+LibcameraListing describe(libcamera::Camera& camera) {
+  LibcameraListing listing{camera.id(), {}, {}};
+  if (const auto model = camera.properties().get(libcamera::properties::Model)) {
+    listing.model = *model;
+  }
+  const std::unique_ptr<libcamera::CameraConfiguration> config =
+      camera.generateConfiguration({libcamera::StreamRole::Viewfinder});
+  if (!config || config->empty()) return listing;
+  const libcamera::StreamFormats& formats = config->at(0).formats();
+  for (const libcamera::PixelFormat& pixel_format : formats.pixelformats()) {
+    LibcameraFormat format{pixel_format.toString(), {}};
+    for (const libcamera::Size& size : formats.sizes(pixel_format)) {
+      format.sizes.push_back({static_cast<int>(size.width), static_cast<int>(size.height)});
+    }
+    listing.formats.push_back(std::move(format));
+  }
+  return listing;
 }
 
 }  // namespace
@@ -68,7 +91,7 @@ CameraListing list_cameras() {
   }
   try {
     const auto manager = shared_camera_manager();
-    for (const auto& camera : manager->cameras()) listing.libcamera.push_back(camera->id());
+    for (const auto& camera : manager->cameras()) listing.libcamera.push_back(describe(*camera));
   } catch (const Error& e) {
     listing.libcamera_error = e.what();
   }

@@ -15,11 +15,23 @@ struct V4l2Listing {
   std::vector<V4l2Format> formats;
 };
 
+// A pixel format libcamera offers for a camera's stream, with the sizes it lists for it.
+struct LibcameraFormat {
+  std::string pixel_format;  // libcamera's name, e.g. "YUYV", "MJPEG"
+  std::vector<FrameSize> sizes;
+};
+
+struct LibcameraListing {
+  std::string id;
+  std::string model;  // empty when the camera does not say
+  std::vector<LibcameraFormat> formats;
+};
+
 struct CameraListing {
-  std::vector<V4l2Listing> v4l2;       // capture-capable nodes only
-  std::vector<std::string> unusable;   // "path: reason" for nodes that failed or cannot capture
-  std::vector<std::string> libcamera;  // camera ids
-  std::string libcamera_error;         // empty when libcamera could be asked
+  std::vector<V4l2Listing> v4l2;      // capture-capable nodes only
+  std::vector<std::string> unusable;  // "path: reason" for nodes that failed or cannot capture
+  std::vector<LibcameraListing> libcamera;  // every camera libcamera found
+  std::string libcamera_error;              // empty when libcamera could be asked
 };
 
 // /dev/video* in numeric order, then $FAKEV4L2_DEVICE when set (the test fake device).

@@ -1,5 +1,6 @@
-// `shadescan devices` lists the fake camera with its formats and sizes, and says clearly when
-// there is no camera. The fake is preloaded into this process and the CLI inherits it.
+// `shadescan devices` lists the fake camera with its formats and sizes, as a V4L2 node and as a
+// libcamera camera, and says clearly when there is no camera. The fake is preloaded into this
+// process and the CLI inherits it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -58,6 +59,25 @@ TEST_F(DevicesCommand, ListsTheFakeCameraWithFormatsAndSizes) {
       << listing.output;
   EXPECT_NE(listing.output.find("MJPG (Motion-JPEG) 320x240 640x480 1280x720"), std::string::npos);
   EXPECT_NE(listing.output.find("libcamera cameras:"), std::string::npos);
+}
+
+// libcamera finds the same camera through its own enumeration (the fake's sysfs and media
+// node) and lists what its uvcvideo pipeline handler offers.
+TEST_F(DevicesCommand, ListsTheFakeCameraUnderLibcameraWithFormatsAndSizes) {
+  test::FakeScript script({{"FAKEV4L2_DEVICE", test::device_for_test()}});
+  const Listing listing = run_devices();
+  ASSERT_EQ(listing.status, 0) << listing.output;
+  const std::size_t section = listing.output.find("libcamera cameras:\n");
+  ASSERT_NE(section, std::string::npos) << listing.output;
+  const std::string libcamera = listing.output.substr(section);
+  EXPECT_NE(libcamera.find("\n  \\_SB_.PCI0.XHC_.RHUB.HS09-1:1.0-1d6b:fa4e: Fake UVC Camera\n"),
+            std::string::npos)
+      << listing.output;
+  EXPECT_NE(libcamera.find("\n    MJPEG 320x240 640x480 1280x720\n"), std::string::npos)
+      << listing.output;
+  EXPECT_NE(libcamera.find("\n    YUYV 320x240 640x480 1280x720\n"), std::string::npos)
+      << listing.output;
+  EXPECT_EQ(libcamera.find("none found"), std::string::npos) << listing.output;
 }
 
 TEST_F(DevicesCommand, SaysSoWhenThereIsNoCamera) {
