@@ -31,6 +31,17 @@ const Conversion kConversions[] = {
 LibcameraSession::LibcameraSession(std::shared_ptr<libcamera::Camera> camera,
                                    const LibcameraOptions& options, FrameSink on_frame)
     : camera_(std::move(camera)), on_frame_(std::move(on_frame)) {
+  try {
+    open(options);
+  } catch (...) {
+    // Left acquired, the camera would refuse every later attempt (EBUSY) until the manager
+    // ends, and its signals would call into this freed object.
+    close();
+    throw;
+  }
+}
+
+void LibcameraSession::open(const LibcameraOptions& options) {
   const auto fail = [&](const std::string& step, int rc) {
     throw Error(ErrorKind::device,
                 "camera " + camera_->id() + ": " + step + ": " + std::strerror(rc < 0 ? -rc : rc));
@@ -58,8 +69,11 @@ LibcameraSession::LibcameraSession(std::shared_ptr<libcamera::Camera> camera,
   }
 }
 
-LibcameraSession::~LibcameraSession() {
+LibcameraSession::~LibcameraSession() { close(); }
+
+void LibcameraSession::close() noexcept {
   if (started_) camera_->stop();  // completes every pending request as cancelled
+  started_ = false;
   camera_->requestCompleted.disconnect(this);
   camera_->disconnected.disconnect(this);
   requests_.clear();
@@ -67,6 +81,7 @@ LibcameraSession::~LibcameraSession() {
   if (allocator_ && stream_ != nullptr) allocator_->free(stream_);
   allocator_.reset();
   if (acquired_) camera_->release();
+  acquired_ = false;
 }
 
 void LibcameraSession::configure(const LibcameraOptions& options) {

@@ -35,6 +35,10 @@ class LibcameraSession {
   std::string id() const { return camera_->id(); }
 
  private:
+  // The constructor's steps; on any failure the constructor undoes them with close(), as the
+  // destructor does not run for an object whose constructor threw.
+  void open(const LibcameraOptions& options);
+  void close() noexcept;
   void configure(const LibcameraOptions& options);
   void map_planes();
   void on_request_completed(libcamera::Request* request);

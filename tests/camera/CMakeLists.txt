@@ -1,10 +1,11 @@
-# Tests of the live camera sources. The V4L2 and daemon tests run with libfakev4l2.so preloaded
-# (their main() re-executes them with LD_PRELOAD, see tests/fakev4l2/preload_main.cpp), so the
-# real open/ioctl/mmap/poll code path runs against the fake device.
+# Tests of the live camera sources. The V4L2, daemon and libcamera session tests run with
+# libfakev4l2.so preloaded (their main() re-executes them with LD_PRELOAD, see
+# tests/fakev4l2/preload_main.cpp), so the real open/ioctl/mmap/poll code path, or libcamera's,
+# runs against the fake device.
 file(GLOB camera_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${camera_tests})
   get_filename_component(name ${src} NAME_WE)
-  if(name MATCHES "v4l2")
+  if(name MATCHES "v4l2|libcamera_session")
     add_executable(camera_${name} ${src} ${PROJECT_SOURCE_DIR}/tests/fakev4l2/preload_main.cpp)
     target_link_libraries(camera_${name} PRIVATE GTest::gtest)
     target_compile_definitions(camera_${name} PRIVATE
@@ -17,6 +18,9 @@ foreach(src ${camera_tests})
   endif()
   # The tests encode their frames with OpenCV; the project itself decodes with the codec libraries.
   target_link_libraries(camera_${name} PRIVATE shadescan_camera opencv_imgcodecs shadescan_warnings)
+  if(name STREQUAL "test_libcamera_session")
+    target_link_libraries(camera_${name} PRIVATE PkgConfig::LIBCAMERA)  # drives a session itself
+  endif()
   if(name STREQUAL "test_daemon_v4l2")
     target_link_libraries(camera_${name} PRIVATE nlohmann_json::nlohmann_json)
   endif()
