@@ -55,7 +55,9 @@
 // devices; the fake cannot provide that, so it refuses socket(AF_NETLINK, ...,
 // NETLINK_KOBJECT_UEVENT) (udev_monitor_new_from_netlink fails) and libcamera falls back to its
 // sysfs enumerator, which the fake answers (fake_sysfs.cpp): /sys/subsystem/media/devices lists
-// media99 when the kernel has no such directory; /dev/media99 is the media node (fake_media.cpp,
+// media99 when that directory does not exist, as on current kernels (libcamera reads the first
+// of its three candidates that exists, so a real /sys/bus/media is then not read: under the fake
+// libcamera sees the fake camera only); /dev/media99 is the media node (fake_media.cpp,
 // an eventfd like the video node, so lockf works) with uvcvideo's topology; /sys/dev/char/81:99
 // and 120:99 lead to a USB interface 9-1:1.0 whose device has idVendor 1d6b, idProduct fa4e,
 // removable, and firmware_node/path (the camera id is built from it). The kernel's name of the
@@ -65,8 +67,8 @@
 //                       failing ioctls, and of a replug only from a new CameraManager
 //   unplug while        the dead node stays readable and DQBUF says ENODEV, so libcamera's
 //   streaming           event loop calls DQBUF (and logs its failure) at every turn; a real
-//                       vb2 queue in error polls POLLERR only, which libcamera 0.0.3 ignores
-//                       (it spins without a word)
+//                       node that was unregistered polls POLLERR|POLLHUP|POLLPRI without
+//                       POLLIN, which libcamera 0.0.3 ignores (it spins without a word)
 //   V4L2 driver name    QUERYCAP says "fakev4l2"; the media node says "uvcvideo", as libcamera's
 //                       uvcvideo pipeline handler matches on it
 //   media graph         the camera terminal, one processing unit, the video node; no extension
