@@ -142,8 +142,9 @@ const std::vector<Mode>& modes() {
        "canny",
        {kIntensity, kTsaiShah}},
       {"color-sfs",
-       "paints by chromaticity, shading = V / paint albedo, eikonal |grad z| = sqrt(1/S^2 - 1) "
-       "by fast marching from the silhouette (depth in px)",
+       "paints by chromaticity, shading = V / paint albedo corrected for the light measured from "
+       "the frame (sfs_light), eikonal |grad z| = sqrt(1/S^2 - 1) by fast marching from the "
+       "silhouette (depth in px), fused with the inflated silhouette (sfs_prior)",
        IntensityKind::value,
        "backdrop",
        {kIntensity, kColorSfs}},

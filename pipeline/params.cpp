@@ -185,6 +185,10 @@ const std::vector<Field>& fields() {
            "ambient share read from the rim) | camera (a lamp at the camera, no ambient: the "
            "paper's assumption)",
            &Params::sfs_light, {"estimate", "camera"});
+    choice("sfs_prior",
+           "color-sfs: inflation (the depth fused with the inflated silhouette, the more the two "
+           "disagree) | none (the shading's depth alone)",
+           &Params::sfs_prior, {"inflation", "none"});
     flag("solid",
          "true: the model is closed into a watertight solid (walls down the outline, a flat "
          "back) for 3D printing; false: the relief alone, an open surface",

@@ -61,6 +61,9 @@ struct Params {
   // color-sfs: "estimate" measures the light from the frame (the backdrop's fall-off, the lamp's
   // direction and the ambient share from the rim); "camera" takes the paper's lamp at the camera.
   std::string sfs_light = "estimate";
+  // color-sfs: "inflation" fuses the shading's depth with the inflated silhouette, as far as the
+  // two disagree (sfs/prior_fusion.hpp); "none" keeps the shading's depth alone.
+  std::string sfs_prior = "inflation";
 
   // The published model (io/model.hpp): the relief as it is, an open surface, or closed into a
   // printable solid: side walls down the outline to a flat back base_depth below the lowest

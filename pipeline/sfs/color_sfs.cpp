@@ -8,6 +8,7 @@
 #include "pipeline/sfs/albedo.hpp"
 #include "pipeline/sfs/eikonal.hpp"
 #include "pipeline/sfs/inflation.hpp"
+#include "pipeline/sfs/prior_fusion.hpp"
 
 namespace shadescan {
 
@@ -265,6 +266,13 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
     }
   }
   out.depth = fast_marching(speed, mask, seeds, f);
+  if (params.sfs_prior == "inflation") {
+    // Was the shading corrected for a lamp other than the paper's (to_camera_light's test)?
+    const bool measured = out.light.samples > 0 &&
+                          (out.light.ambient >= kLeastAmbient ||
+                           std::acos(std::clamp(out.light.direction[2], -1.0, 1.0)) >= kLeastTilt);
+    out.shading_share = fuse_with_inflation(out.depth, mask, inside_by, f, measured);
+  }
   return out;
 }
 

@@ -19,6 +19,7 @@ struct ShadingDepth {
   Materials materials;
   std::vector<double> albedo;  // per material, V units
   LightEstimate light;         // samples == 0: none made
+  double shading_share = 1;    // of the shading's depth in `depth` (prior_fusion.hpp); 1: alone
 };
 
 // S = V / albedo(label), clamped to [min_shading, 1]: a black pixel gets the steepest slope

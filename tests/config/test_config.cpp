@@ -35,6 +35,14 @@ std::string refused(const std::string& text) {
   return std::string();
 }
 
+// The shipped file sets one pipeline key, the mode best on the benchmark's kiosk renders (issue
+// 9); every other key is the pipeline's default.
+Params shipped_pipeline() {
+  Params p;
+  p.mode = "color-sfs";
+  return p;
+}
+
 TEST(Config, DocumentedDefaultFileGivesTheDefaults) {
   const std::string text = default_file();
   ASSERT_FALSE(text.empty());
@@ -47,7 +55,9 @@ TEST(Config, DocumentedDefaultFileGivesTheDefaults) {
   EXPECT_EQ(c.output.keep, 1000);
   EXPECT_EQ(c.output.preview_size, cv::Size(480, 360));
   EXPECT_EQ(d.output.preview_size, cv::Size(480, 360));
-  EXPECT_EQ(describe(c.pipeline), describe(Params{}));
+  EXPECT_EQ(describe(c.pipeline), describe(shipped_pipeline()));
+  EXPECT_EQ(c.pipeline.mode, "color-sfs");
+  EXPECT_EQ(describe(d.pipeline), describe(Params{}));
   EXPECT_EQ(inbox_path(c), "/var/spool/shadescan/inbox");
   EXPECT_EQ(metrics_path(c), "/var/spool/shadescan/metrics.prom");
   EXPECT_EQ(metrics_path(d), "/var/spool/shadescan/metrics.prom");
@@ -136,7 +146,7 @@ TEST(Config, DocumentedDefaultFileListsEveryPipelineKeyWithItsDefault) {
   for (const ParamInfo& p : param_keys())
     EXPECT_NE(text.find("\n" + p.key + " = "), std::string::npos) << p.key << " is not documented";
   const Config c = parse_config(text, "uncommented.toml");
-  EXPECT_EQ(describe(c.pipeline), describe(Params{}));
+  EXPECT_EQ(describe(c.pipeline), describe(shipped_pipeline()));
 }
 
 // pipeline.background is read at start: a missing file, or one of another size than the

@@ -68,11 +68,19 @@ TEST(EndToEnd, Figure2PaperModeLowersThePlate) {
 }
 
 TEST(EndToEnd, ColorSfsRaisesTheCapAboveThePlateByItsHeightInPx) {
-  // The cap is 0.2 u = 96 px high at 640x480; color-sfs depths are in px.
+  // The cap is 0.2 u = 96 px high at 640x480; the eikonal solve's depths are in px. Fused with
+  // the inflated silhouette (the default, sfs_prior = inflation), the plate's dome takes a sixth
+  // of the depth here (shading and silhouette correlate at 0.72): still above the plate, lower.
   const auto scene = synth::sphere_plate();
-  const auto r = run(scene, "color-sfs");
-  const auto m = plate_and_top(scene, r);
-  EXPECT_NEAR(m.top - m.plate, 96.0, 10.0) << "plate " << m.plate << " top " << m.top;
+  Params p;
+  p.mode = "color-sfs";
+  p.sfs_prior = "none";
+  const auto alone = plate_and_top(scene, reconstruct(scene.image, p, {}));
+  EXPECT_NEAR(alone.top - alone.plate, 96.0, 10.0)
+      << "plate " << alone.plate << " top " << alone.top;
+  const auto fused = plate_and_top(scene, run(scene, "color-sfs"));
+  EXPECT_GT(fused.top - fused.plate, 0.7 * 96) << "plate " << fused.plate << " top " << fused.top;
+  EXPECT_LT(fused.top - fused.plate, alone.top - alone.plate);
 }
 
 TEST(EndToEnd, ShapeFromShadingModesGiveFiniteDepthsOnEveryScene) {

@@ -1,0 +1,70 @@
+#include "pipeline/sfs/prior_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "pipeline/sfs/inflation.hpp"
+
+namespace shadescan {
+namespace {
+
+// Below kDisagree the shading's depth is not taken at all, from kAgree on wholly (before the
+// light's discount). The smooth scenes' shading and silhouette correlate at 0.63-1.0; the scanned
+// animals' at -0.3-0.86, worse under the kiosk's lamp. A shading corrected for a measured lamp
+// keeps a quarter of its share. Chosen on the benchmark's kiosk (variant 0) and variant 1; see
+// eval/README-eval.md for the figures on the captures held out.
+constexpr double kDisagree = 0.3;
+constexpr double kAgree = 0.8;
+constexpr double kMeasuredLightTrust = 0.25;
+
+double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  cv::Scalar mean_a, sd_a, mean_b, sd_b;
+  cv::meanStdDev(a, mean_a, sd_a, mask);
+  cv::meanStdDev(b, mean_b, sd_b, mask);
+  if (sd_a[0] <= 0 || sd_b[0] <= 0) return 0;
+  const cv::Mat da = a - mean_a[0], db = b - mean_b[0];
+  return cv::mean(da.mul(db), mask)[0] / (sd_a[0] * sd_b[0]);
+}
+
+}  // namespace
+
+double shading_share(double agreement, bool measured_light) {
+  const double share = std::clamp((agreement - kDisagree) / (kAgree - kDisagree), 0.0, 1.0);
+  return measured_light ? kMeasuredLightTrust * share : share;
+}
+
+double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inside_by,
+                           double scale, bool measured_light) {
+  if (cv::countNonZero(mask) == 0) return 1;
+  const cv::Mat prior = inflation(mask, inside_by) * scale;
+  const double share = shading_share(correlation(depth, prior, mask), measured_light);
+  if (share >= 1) return share;
+  cv::Mat parts;
+  const int count = cv::connectedComponents(mask, parts, 8, CV_32S);
+  std::vector<double> pp(static_cast<std::size_t>(count), 0), pd(pp);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* part = parts.ptr<int>(y);
+    const auto* p = prior.ptr<float>(y);
+    const auto* d = depth.ptr<float>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (part[x] == 0) continue;
+      pp[part[x]] += double(p[x]) * p[x];
+      pd[part[x]] += double(p[x]) * d[x];
+    }
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* part = parts.ptr<int>(y);
+    const auto* p = prior.ptr<float>(y);
+    auto* d = depth.ptr<float>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (part[x] == 0) continue;
+      const double k = pp[part[x]] > 0 ? pd[part[x]] / pp[part[x]] : 0;
+      d[x] = static_cast<float>(share * d[x] + (1 - share) * k * p[x]);
+    }
+  }
+  return share;
+}
+
+}  // namespace shadescan
