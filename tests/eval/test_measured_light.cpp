@@ -14,6 +14,7 @@
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/inflation.hpp"
 #include "pipeline/sfs/light_estimate.hpp"
+#include "pipeline/sfs/prior_fusion.hpp"
 #include "synth/capture.hpp"
 #include "synth/scene.hpp"
 
@@ -24,10 +25,12 @@ double degrees_between(const cv::Vec3d& a, const cv::Vec3d& b) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / std::numbers::pi;
 }
 
+// The shading alone (no fusion with the silhouette), so that the light's effect is what is seen.
 Params color_sfs(const std::string& light) {
   Params p;
   p.mode = "color-sfs";
   p.sfs_light = light;
+  p.sfs_prior = "none";
   return p;
 }
 
@@ -117,6 +120,62 @@ TEST(Inflation, IsAModeOfItsOwnWithTheBackdropOutline) {
                           [](const StageTiming& t) { return t.stage == "inflation"; }));
   // The dome is a round body: inflation alone gets its shape, if not its height.
   EXPECT_GT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).correlation, 0.95);
+}
+
+TEST(PriorFusion, TheShadingsShareFollowsItsAgreementWithTheSilhouette) {
+  EXPECT_DOUBLE_EQ(shading_share(0.95, false), 1.0);
+  EXPECT_DOUBLE_EQ(shading_share(0.8, false), 1.0);
+  EXPECT_DOUBLE_EQ(shading_share(0.55, false), 0.5);
+  EXPECT_DOUBLE_EQ(shading_share(0.3, false), 0.0);
+  EXPECT_DOUBLE_EQ(shading_share(-0.4, false), 0.0);
+  EXPECT_DOUBLE_EQ(shading_share(0.95, true), 0.25) << "a corrected light is trusted less";
+}
+
+TEST(PriorFusion, DisagreeingShadingGivesWayToTheSilhouettePerObject) {
+  // Two discs; the "shading" depth is noise on the left one, a hemisphere twice the inflation's
+  // height on the right one: overall they disagree, so each disc becomes its inflation, scaled
+  // to its own depth.
+  cv::Mat mask = cv::Mat::zeros(100, 220, CV_8U);
+  cv::circle(mask, {50, 50}, 40, cv::Scalar(255), cv::FILLED);
+  cv::circle(mask, {160, 50}, 40, cv::Scalar(255), cv::FILLED);
+  cv::Mat inside;
+  cv::distanceTransform(mask, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const cv::Mat prior = inflation(mask, inside);
+  cv::Mat depth(mask.size(), CV_32F, cv::Scalar(0));
+  cv::RNG rng(7);
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x)
+      if (mask.at<unsigned char>(y, x))
+        depth.at<float>(y, x) =
+            x < 110 ? static_cast<float>(rng.uniform(0.0, 80.0)) : 2 * prior.at<float>(y, x);
+  const double share = fuse_with_inflation(depth, mask, inside, 1.0, false);
+  EXPECT_LT(share, 1.0);
+  // The right disc was the inflation's shape already: it stays (twice the height).
+  EXPECT_NEAR(depth.at<float>(50, 160), 2 * prior.at<float>(50, 160), 0.02 * 80);
+  // The left one becomes more of a dome: its centre above its edge.
+  EXPECT_GT(depth.at<float>(50, 50), depth.at<float>(50, 14));
+  EXPECT_EQ(depth.at<float>(0, 0), 0.0f);
+}
+
+// Issue 9: self-occluding shapes at least as good as the silhouette alone. On scanned animals
+// under the kiosk lamp the shading alone is far worse than inflation (cow-0 0.215 against
+// 0.157); fused, color-sfs is within 0.005 of it.
+TEST(PriorFusion, ScannedAnimalsThroughTheKioskAreAsGoodAsTheSilhouette) {
+  eval::EvalOptions o;
+  o.scenes = {"cow-0", "camel-1", "bear-1"};
+  o.modes = {"color-sfs", "inflation"};
+  o.captures = {"kiosk"};
+  const auto fused = eval::run_eval(o);
+  o.modes = {"color-sfs"};
+  o.params.sfs_prior = "none";
+  const auto alone = eval::run_eval(o);
+  ASSERT_EQ(fused.size(), 6u);
+  ASSERT_EQ(alone.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double with = fused[2 * i].agreement.nrmse, silhouette = fused[2 * i + 1].agreement.nrmse;
+    EXPECT_LT(with, silhouette + 0.005) << fused[2 * i].scene;
+    EXPECT_LT(with, alone[i].agreement.nrmse - 0.02) << fused[2 * i].scene;
+  }
 }
 
 TEST(KioskVariant, IsAnotherDrawOfTheSameScene) {
