@@ -145,26 +145,22 @@ std::string markdown_table(const std::vector<EvalRow>& rows) {
   if (!tuning.empty()) out += mean_row("**mean, scanned (tuning)**", tuning);
   if (!held_out.empty()) out += mean_row("**mean, scanned (held out)**", held_out);
   out += mean_row("**mean, all scenes**", scenes);
-  bool any_iou = false;
-  for (const auto& r : rows) any_iou = any_iou || std::isfinite(r.iou);
-  if (any_iou) {
-    out += "| footprint IoU (mean) |";
+  // A row of means per column, left out when no run has the value (a table of failures, the
+  // modes that estimate no light).
+  auto means_row = [&](const std::string& title, double EvalRow::*field, int digits,
+                       bool always = false) {
+    const bool any = always || std::any_of(rows.begin(), rows.end(), [&](const EvalRow& r) {
+                       return std::isfinite(r.*field);
+                     });
+    if (!any) return std::string();
+    std::string line = "| " + title + " |";
     for (const auto& col : columns)
-      out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.iou; }), 3) + " |";
-    out += "\n";
-  }
-  bool any_lamp = false;
-  for (const auto& r : rows) any_lamp = any_lamp || std::isfinite(r.lamp_error_deg);
-  if (any_lamp) {
-    out += "| lamp error, deg (mean) |";
-    for (const auto& col : columns)
-      out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.lamp_error_deg; }), 1) + " |";
-    out += "\n";
-  }
-  out += "| ms per frame (mean) |";
-  for (const auto& col : columns)
-    out += " " + fixed(mean_of(col, [](const EvalRow& r) { return r.ms; }), 1) + " |";
-  return out + "\n";
+      line += " " + fixed(mean_of(col, [&](const EvalRow& r) { return r.*field; }), digits) + " |";
+    return line + "\n";
+  };
+  out += means_row("footprint IoU (mean)", &EvalRow::iou, 3);
+  out += means_row("lamp error, deg (mean)", &EvalRow::lamp_error_deg, 1);
+  return out + means_row("ms per frame (mean)", &EvalRow::ms, 1, true);
 }
 
 std::string csv_table(const std::vector<EvalRow>& rows) {
