@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/pixel_values.hpp"
@@ -160,15 +161,24 @@ void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask
 // noise) gives a lamp too rough to correct by: it is reported, not used.
 constexpr double kLeastAmbient = 0.1;
 constexpr double kLeastFit = 0.07;
-constexpr double kLeastTilt = 5 * 3.14159265358979 / 180;
+constexpr double kLeastTilt = 5 * std::numbers::pi / 180;
+
+bool tilted(const LightEstimate& light) {
+  return std::acos(std::clamp(light.direction[2], -1.0, 1.0)) >= kLeastTilt;
+}
+
+// The light the rim shows is not the paper's: ambient or tilt beyond what is left alone.
+bool departs_from_paper(const LightEstimate& light) {
+  return light.samples > 0 && (light.ambient >= kLeastAmbient || tilted(light));
+}
 
 void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
                      const LightEstimate& light, const Params& params) {
+  if (!departs_from_paper(light)) return;
   const double a = light.ambient >= kLeastAmbient ? light.ambient : 0.0;
-  const bool tilted = std::acos(std::clamp(light.direction[2], -1.0, 1.0)) >= kLeastTilt;
-  if (a == 0 && !tilted) return;
+  const bool tilt = tilted(light);
   cv::Mat zx, zy;
-  if (tilted) {
+  if (tilt) {
     const cv::Mat z = inflation(mask, inside_by);
     cv::Sobel(z, zx, CV_32F, 1, 0, 3, 1.0 / 8);
     cv::Sobel(z, zy, CV_32F, 0, 1, 3, 1.0 / 8);
@@ -179,7 +189,7 @@ void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const cv::Mat& insid
     for (int x = 0; x < shading.cols; ++x) {
       if (m[x] == 0) continue;
       double lit = std::clamp((s[x] - a) / (1 - a), params.sfs_min_shading, 1.0);
-      if (tilted) {
+      if (tilt) {
         const cv::Vec3d n = cv::normalize(cv::Vec3d(-zx.at<float>(y, x), -zy.at<float>(y, x), 1));
         const double facing = n.dot(light.direction);
         // facing / n_z is 1 with the lamp at the camera, <= 0 in attached shadow.
@@ -231,7 +241,8 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
     // a paint reads the same at the frame's corner as at its centre.
     const cv::Mat field = f > 1 ? subsample(light_field, f) : light_field;
     const double typical = cv::mean(field, mask)[0];
-    if (typical > 1) value = value / (field / typical);
+    // The fit is a quadratic: far from the border it may dip towards 0, where no backdrop was.
+    if (typical > 1) value = value / (cv::max(field, 0.2 * typical) / typical);
   }
   out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
@@ -267,11 +278,10 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   }
   out.depth = fast_marching(speed, mask, seeds, f);
   if (params.sfs_prior == "inflation") {
-    // Was the shading corrected for a lamp other than the paper's (to_camera_light's test)?
-    const bool measured = out.light.samples > 0 &&
-                          (out.light.ambient >= kLeastAmbient ||
-                           std::acos(std::clamp(out.light.direction[2], -1.0, 1.0)) >= kLeastTilt);
-    out.shading_share = fuse_with_inflation(out.depth, mask, inside_by, f, measured);
+    // Under a light other than the paper's the solve rests on an approximation, corrected for or
+    // not (a rough rim fit leaves it uncorrected): the silhouette then weighs more.
+    out.shading_share =
+        fuse_with_inflation(out.depth, mask, inside_by, f, departs_from_paper(out.light));
   }
   return out;
 }

@@ -12,9 +12,9 @@ namespace {
 
 // Below kDisagree the shading's depth is not taken at all, from kAgree on wholly (before the
 // light's discount). The smooth scenes' shading and silhouette correlate at 0.63-1.0; the scanned
-// animals' at -0.3-0.86, worse under the kiosk's lamp. A shading corrected for a measured lamp
-// keeps a quarter of its share. Chosen on the benchmark's kiosk (variant 0) and variant 1; see
-// eval/README-eval.md for the figures on the captures held out.
+// animals' at -0.3-0.86, worse under the kiosk's lamp. Under a measured light that is not the
+// paper's the shading keeps a quarter of its share. Chosen on the benchmark's kiosk (variant 0) and
+// variant 1; see eval/README-eval.md for the figures on the captures held out.
 constexpr double kDisagree = 0.3;
 constexpr double kAgree = 0.8;
 constexpr double kMeasuredLightTrust = 0.25;

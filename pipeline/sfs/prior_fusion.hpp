@@ -11,8 +11,8 @@
 namespace shadescan {
 
 // The share of the shading's depth in the fused one, from the correlation of the shading's depth
-// with the inflated silhouette over the mask (`agreement`, -1..1) and whether the light was
-// measured off the paper's lamp at the camera (`measured_light`). 0..1.
+// with the inflated silhouette over the mask (`agreement`, -1..1) and whether the light the rim
+// showed departs from the paper's lamp at the camera (`measured_light`). 0..1.
 double shading_share(double agreement, bool measured_light);
 
 // depth: CV_32F, the shading's depth inside mask (CV_8U); inside_by: distance_inside(mask) in
