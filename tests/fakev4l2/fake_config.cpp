@@ -51,6 +51,31 @@ std::vector<std::uint32_t> parse_formats(const std::string& text) {
   return formats;
 }
 
+// The ioctls a test may make fail once, by the names the header comment gives them.
+std::vector<unsigned long> parse_fail_once(const std::string& text) {
+  static const std::pair<const char*, unsigned long> kNames[] = {
+      {"s_fmt", VIDIOC_S_FMT},
+      {"try_fmt", VIDIOC_TRY_FMT},
+      {"reqbufs", VIDIOC_REQBUFS},
+      {"streamon", VIDIOC_STREAMON},
+  };
+  std::vector<unsigned long> requests;
+  std::stringstream list(text);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    bool known = false;
+    for (const auto& [known_name, request] : kNames) {
+      if (name == known_name) {
+        requests.push_back(request);
+        known = true;
+      }
+    }
+    if (!known)
+      std::fprintf(stderr, "fakev4l2: ignoring unknown FAKEV4L2_FAIL_ONCE '%s'\n", name.c_str());
+  }
+  return requests;
+}
+
 }  // namespace
 
 FakeConfig read_fake_config() {
@@ -64,6 +89,7 @@ FakeConfig read_fake_config() {
   config.short_frames = env_flag("FAKEV4L2_SHORT_FRAMES");
   config.corrupt_mjpeg = env_flag("FAKEV4L2_CORRUPT_MJPEG");
   config.keep_dht = env_flag("FAKEV4L2_MJPEG_KEEP_DHT");
+  config.fail_once = parse_fail_once(env("FAKEV4L2_FAIL_ONCE"));
   return config;
 }
 

@@ -19,6 +19,7 @@ struct FakeConfig {
   bool short_frames = false;                    // FAKEV4L2_SHORT_FRAMES
   bool corrupt_mjpeg = false;                   // FAKEV4L2_CORRUPT_MJPEG
   bool keep_dht = false;                        // FAKEV4L2_MJPEG_KEEP_DHT
+  std::vector<unsigned long> fail_once;         // FAKEV4L2_FAIL_ONCE, as ioctl request codes
 };
 
 // Only FAKEV4L2_DEVICE is needed to activate the fake; bad numbers are ignored (stderr note).

@@ -215,9 +215,24 @@ int FakeDevice::priority(unsigned long request, v4l2_priority& value) {
   return 0;
 }
 
+int FakeDevice::scripted_failure(unsigned long request, const void* arg) {
+  const auto& script = config_.fail_once;
+  if (std::find(script.begin(), script.end(), request) == script.end()) return 0;
+  // REQBUFS(0) frees: a driver fails allocating, and the teardown after the failure must work.
+  if (request == VIDIOC_REQBUFS && static_cast<const v4l2_requestbuffers*>(arg)->count == 0) {
+    return 0;
+  }
+  std::lock_guard lock(plug_.mutex);
+  auto& failed = plug_.failed_once;
+  if (std::find(failed.begin(), failed.end(), request) != failed.end()) return 0;
+  failed.push_back(request);
+  return request == VIDIOC_REQBUFS ? -ENOMEM : -EIO;
+}
+
 int FakeDevice::ioctl(unsigned long request, void* arg) {
   std::unique_lock lock(mutex_);
   if (gone_locked()) return -ENODEV;
+  if (const int rc = scripted_failure(request, arg); rc != 0) return rc;
   load_format();
   switch (request) {
     case VIDIOC_S_FMT:

@@ -38,6 +38,8 @@ struct PlugState {
   int width = 640;
   int height = 480;
   int fps = 30;
+  // FAKEV4L2_FAIL_ONCE: the requests that have failed their once (for this device path).
+  std::vector<unsigned long> failed_once;
 };
 
 PlugState& plug_state(const std::string& path);
@@ -91,6 +93,8 @@ class FakeDevice {
 
  private:
   bool gone_locked() const;
+  // -EIO (-ENOMEM for REQBUFS) the first time FAKEV4L2_FAIL_ONCE names this request, else 0.
+  int scripted_failure(unsigned long request, const void* arg);
   // 0, or -EBUSY when another open holds a higher priority (video_ioctl2's INFO_FL_PRIO check).
   int priority_check() const;
   // 0, or -EBUSY when another open owns the buffer queue (vb2_queue_is_busy).

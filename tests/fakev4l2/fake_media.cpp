@@ -3,12 +3,17 @@
 #include <linux/media.h>
 #include <linux/version.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
 #include "fake_sysfs.hpp"
+#include "real_libc.hpp"
 #include "user_copy.hpp"
 
 namespace shadescan::fakev4l2 {
@@ -156,9 +161,52 @@ int enum_entities(media_entity_desc& desc) {
 
 }  // namespace
 
-FakeMedia::FakeMedia(const FakeConfig& config) : plug_(plug_state(config.device)) {
+std::string lock_file_for(const std::string& device) {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string name = device;
+  std::replace(name.begin(), name.end(), '/', '_');
+  return std::string{tmp != nullptr && *tmp != '\0' ? tmp : "/tmp"} + "/fakev4l2-" + name + ".lock";
+}
+
+FakeMedia::FakeMedia(const FakeConfig& config)
+    : lock_path_(lock_file_for(config.device)), plug_(plug_state(config.device)) {
   std::lock_guard lock(plug_.mutex);
   generation_ = plug_.generation;
+}
+
+FakeMedia::~FakeMedia() {
+  if (lock_fd_ >= 0) real::close(lock_fd_);  // drops this process's lock, as closing the node
+}
+
+int FakeMedia::lock(int cmd, off_t length) {
+  if (lock_fd_ < 0) {
+    lock_fd_ = real::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (lock_fd_ < 0) return -errno;
+  }
+  // lockf's own mapping onto fcntl record locks (the libc lockf calls fcntl internally).
+  struct flock range {};
+  range.l_whence = SEEK_CUR;
+  range.l_len = length;
+  int op = F_SETLK;
+  switch (cmd) {
+    case F_ULOCK:
+      range.l_type = F_UNLCK;
+      break;
+    case F_LOCK:
+      range.l_type = F_WRLCK;
+      op = F_SETLKW;
+      break;
+    case F_TLOCK:
+      range.l_type = F_WRLCK;
+      break;
+    case F_TEST:
+      range.l_type = F_WRLCK;
+      if (fcntl(lock_fd_, F_GETLK, &range) != 0) return -errno;
+      return range.l_type == F_UNLCK || range.l_pid == getpid() ? 0 : -EACCES;
+    default:
+      return -EINVAL;
+  }
+  return fcntl(lock_fd_, op, &range) == 0 ? 0 : -errno;
 }
 
 int FakeMedia::ioctl(unsigned long request, void* arg) {

@@ -35,7 +35,18 @@
 //                                     loses its SOI, sequence % 4 == 3 is cut at 60% (no EOI)
 //   FAKEV4L2_MJPEG_KEEP_DHT=1         keep the Huffman tables; by default they are stripped, as
 //                                     UVC cameras send MJPEG without DHT
+//   FAKEV4L2_FAIL_ONCE=s_fmt,reqbufs  each named ioctl fails the first time it is called on the
+//                                     device path (once per path and process, whichever open
+//                                     calls it; later calls work): s_fmt, try_fmt and streamon
+//                                     with EIO, reqbufs with ENOMEM (REQBUFS(0), which frees,
+//                                     never fails). For a test of every step of an open failing
+//                                     once and the retry succeeding
 // Opened without O_NONBLOCK, DQBUF blocks until a frame is ready, as with a real driver.
+// lockf/lockf64 on the media node (libcamera's Camera::acquire locks the media device) lock a
+// file every process shares, $TMPDIR/fakev4l2-<device path with / as _>.lock: each process's
+// fake node is its own eventfd, and a lock on that would not keep another process out, as a
+// real node's lock does. So another process holding the lock is a camera in use (acquire()
+// answers EBUSY), without any switch.
 //
 // The kernel's own conformance suite, `v4l2-compliance -d /dev/video-fake0 -s` (v4l-utils
 // 1.22), passes: 52 tests, 0 failures (test_v4l2_ctl.cpp runs it). As a driver does, the fake
@@ -168,6 +179,7 @@ constinit const Next<void (*)(DIR*)> next_rewinddir{"rewinddir"};
 constinit const Next<int (*)(DIR*)> next_dirfd{"dirfd"};
 constinit const Next<int (*)(DIR*)> next_closedir{"closedir"};
 constinit const Next<int (*)(int, int, int)> next_socket{"socket"};
+constinit const Next<int (*)(int, int, off_t)> next_lockf{"lockf"};
 constinit const Next<int (*)(pollfd*, nfds_t, const timespec*, const sigset_t*)> next_ppoll{
     "ppoll"};
 
@@ -196,6 +208,7 @@ __attribute__((constructor)) void resolve_next() {
   next_dirfd.get();
   next_closedir.get();
   next_socket.get();
+  next_lockf.get();
   next_ppoll.get();
 }
 
@@ -620,6 +633,18 @@ int ioctl(int fd, unsigned long request, ...) noexcept {
   if (const auto media = find_media(fd)) return ioctl_fake(media, request, arg);
   return real::ioctl(fd, request, arg);
 }
+
+// lockf64 is the name libcamera links (glibc's lockf is the same function on 64-bit hosts).
+int lockf(int fd, int cmd, off_t length) {
+  const auto media = find_media(fd);
+  if (!media) return next_lockf(fd, cmd, length);
+  if (const int rc = media->lock(cmd, length); rc != 0) {
+    errno = -rc;
+    return -1;
+  }
+  return 0;
+}
+int lockf64(int fd, int cmd, off64_t length) { return lockf(fd, cmd, static_cast<off_t>(length)); }
 
 void* mmap(void* addr, std::size_t length, int prot, int flags, int fd, off_t offset) noexcept {
   return mmap_common(addr, length, prot, flags, fd, offset);
