@@ -2,6 +2,7 @@
 
 #include <linux/videodev2.h>
 
+#include <libcamera/base/object.h>
 #include <libcamera/formats.h>
 #include <algorithm>
 #include <cstring>
@@ -10,6 +11,12 @@
 
 namespace shadescan {
 namespace {
+
+// An object on libcamera's thread that does nothing when called there (see drain()).
+class Fence : public libcamera::Object {
+ public:
+  void pass() {}
+};
 
 struct Conversion {
   libcamera::PixelFormat format;
@@ -60,27 +67,61 @@ void LibcameraSession::open(const LibcameraOptions& options) {
     requests_.push_back(std::move(request));
   }
   map_planes();
+  // One request stays out of the stream for the destructor's probe (uvcvideo allocates 4).
+  if (requests_.size() >= 2) probe_ = requests_.back().get();
 
   camera_->requestCompleted.connect(this, &LibcameraSession::on_request_completed);
+  camera_->bufferCompleted.connect(this, &LibcameraSession::on_buffer_completed);
+  last_frame_ = std::chrono::steady_clock::now().time_since_epoch().count();
   if (const int rc = camera_->start(); rc != 0) fail("start", rc);
   started_ = true;
   for (auto& request : requests_) {
+    if (request.get() == probe_) continue;
     if (const int rc = camera_->queueRequest(request.get()); rc != 0) fail("queue request", rc);
   }
 }
 
 LibcameraSession::~LibcameraSession() { close(); }
 
+void LibcameraSession::drain() noexcept {
+  // Messages to one thread are handled in order: a blocking call of an object living there
+  // returns after everything posted before it. Twice: a completion handler already running when
+  // closing_ was set may still post a requeue, behind the first call.
+  auto* fence = new Fence;
+  fence->moveToThread(camera_->thread());
+  for (int round = 0; round < 2; ++round) {
+    fence->invokeMethod(&Fence::pass, libcamera::ConnectionTypeBlocking);
+  }
+  fence->deleteLater();  // an Object is destroyed in its own thread (or at its manager's end)
+}
+
 void LibcameraSession::close() noexcept {
-  if (started_) camera_->stop();  // completes every pending request as cancelled
+  closing_ = true;
+  bool stopped = !started_;
+  if (started_) {
+    // The probe: QBUF of the spare request. Then libcamera's requeues of completed requests
+    // (none after closing_) and the probe are handled before anything is decided or freed.
+    if (probe_ != nullptr && !disconnected_) camera_->queueRequest(probe_.load());
+    drain();
+    // stop() on a camera libcamera knows is disconnected does nothing (ENODEV); on a dead
+    // device it does not know of, it aborts. Either way the camera stays running.
+    if (disconnected_ || probe_cancelled_) {
+      left_running_ = true;
+    } else {
+      stopped = camera_->stop() == 0;  // completes every pending request as cancelled
+    }
+  }
   started_ = false;
   camera_->requestCompleted.disconnect(this);
+  camera_->bufferCompleted.disconnect(this);
   camera_->disconnected.disconnect(this);
+  probe_ = nullptr;
   requests_.clear();
   mappings_.clear();
   if (allocator_ && stream_ != nullptr) allocator_->free(stream_);
   allocator_.reset();
-  if (acquired_) camera_->release();
+  // A running camera cannot be released (EBUSY); its manager's end destroys it.
+  if (acquired_ && stopped) camera_->release();
   acquired_ = false;
 }
 
@@ -143,6 +184,16 @@ void LibcameraSession::map_planes() {
   }
 }
 
+void LibcameraSession::on_buffer_completed(libcamera::Request* request,
+                                           libcamera::FrameBuffer* buffer) {
+  if (buffer->metadata().status != libcamera::FrameMetadata::FrameCancelled) return;
+  if (request == probe_) {
+    probe_cancelled_ = true;
+  } else if (!closing_) {
+    buffer_refused_ = true;
+  }
+}
+
 void LibcameraSession::on_request_completed(libcamera::Request* request) {
   if (request->status() == libcamera::Request::RequestCancelled) return;
   const libcamera::FrameBuffer* buffer = request->buffers().begin()->second;
@@ -165,8 +216,13 @@ void LibcameraSession::on_request_completed(libcamera::Request* request) {
               .subspan(planes[i].offset, std::min<std::size_t>(used, planes[i].length));
       frame.bytes.insert(frame.bytes.end(), bytes.begin(), bytes.end());
     }
+    last_frame_ = std::chrono::steady_clock::now().time_since_epoch().count();
+    failed_in_a_row_ = 0;
     on_frame_(std::move(frame));
+  } else {
+    ++failed_in_a_row_;
   }
+  if (closing_) return;  // the teardown frees the requests
   request->reuse(libcamera::Request::ReuseBuffers);
   camera_->queueRequest(request);
 }
