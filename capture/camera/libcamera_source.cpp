@@ -1,6 +1,20 @@
 // The libcamera source: a watcher thread finds the camera (or waits for one to appear), keeps a
-// LibcameraSession running, and rebuilds it after a disconnect. Completed requests put frames
-// into a one-slot mailbox from libcamera's thread; next() only waits on the mailbox.
+// LibcameraSession running, and rebuilds it after a loss. Completed requests put frames into a
+// one-slot mailbox from libcamera's thread; next() only waits on the mailbox.
+//
+// A loss is Camera::disconnected (a hotplug event, with udev); a buffer libcamera cancelled while
+// streaming (the requeue's QBUF failed, as it does right after an unplug); or the watchdog: no
+// frame for kStallLimit, or kFailedRun requests in a row without one. The last two work without
+// hotplug events (libcamera's sysfs enumeration has none), the watchdog also for a camera that
+// stops sending while still plugged in. After a loss the session AND the camera manager end: a
+// manager that got no event still holds the dead camera (its video node opened once, at
+// enumeration), and only a new manager enumerates again. For the same reason a manager that finds
+// no camera is replaced every kRestart, so a camera plugged in later is found without hotplug
+// events too.
+//
+//   waiting ──camera found, session opens──▶ streaming ──disconnected/stall──▶ disconnected
+//      ▲  └─ none: new manager every kRestart     ▲                              │
+//      │                                         └──── session reopens ◀─────────┘
 
 #include <atomic>
 #include <condition_variable>
@@ -18,8 +32,16 @@
 namespace shadescan {
 namespace {
 
-// How often a missing camera is looked for again; libcamera's hotplug updates cameras().
+// How often a missing camera is looked for again (libcamera's hotplug updates cameras(), and
+// cameraAdded wakes the watcher at once), and how often a running session is checked.
 constexpr std::chrono::milliseconds kRescan{500};
+constexpr std::chrono::milliseconds kWatch{100};
+// A manager that has found nothing for this long is replaced, to enumerate again.
+constexpr std::chrono::milliseconds kRestart{1000};
+// No frame for this long is a lost camera (a UVC camera at its slowest sends 5 fps).
+constexpr std::chrono::milliseconds kStallLimit{1000};
+// Completed requests in a row without a frame (buffer errors) that count as a lost camera.
+constexpr unsigned kFailedRun = 8;
 
 class LibcameraSource final : public Source {
  public:
@@ -70,54 +92,108 @@ class LibcameraSource final : public Source {
     return cameras.empty() ? nullptr : cameras.front();
   }
 
+  // Why the running session counts as lost, or empty while it works.
+  static std::string loss(const LibcameraSession& session, const std::string& id) {
+    if (session.disconnected()) return "camera " + id + " disconnected";
+    if (session.buffer_refused()) return "camera " + id + " refused a buffer (device lost)";
+    const auto quiet = std::chrono::steady_clock::now() - session.last_frame();
+    if (quiet > kStallLimit) {
+      return "camera " + id + ": no frame for " +
+             std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(quiet).count()) +
+             " ms";
+    }
+    if (session.failed_in_a_row() >= kFailedRun) {
+      return "camera " + id + ": " + std::to_string(session.failed_in_a_row()) +
+             " requests in a row failed";
+    }
+    return {};
+  }
+
+  std::shared_ptr<libcamera::CameraManager> start_manager() {
+    try {
+      auto manager = shared_camera_manager();
+      manager->cameraAdded.connect(this, [this](std::shared_ptr<libcamera::Camera>) {
+        std::lock_guard lock(mutex_);
+        rescan_ = true;
+        wake_.notify_all();
+      });
+      return manager;
+    } catch (const Error& e) {
+      set_state(SourceState::waiting, e.what());
+      return nullptr;
+    }
+  }
+
+  void end_manager(std::shared_ptr<libcamera::CameraManager>& manager) {
+    if (!manager) return;
+    manager->cameraAdded.disconnect(this);
+    manager.reset();  // the last holder's reset stops it and destroys its cameras
+  }
+
+  void open_session(libcamera::CameraManager& manager, std::unique_ptr<LibcameraSession>& session,
+                    bool lost_once, std::chrono::steady_clock::time_point manager_started,
+                    bool& restart) {
+    const auto camera = find_camera(manager);
+    if (!camera) {
+      set_state(lost_once ? SourceState::disconnected : SourceState::waiting,
+                "waiting for camera " + wanted_);
+      restart = std::chrono::steady_clock::now() - manager_started >= kRestart;
+      return;
+    }
+    try {
+      session = std::make_unique<LibcameraSession>(camera, options_, [this](RawFrame frame) {
+        // On libcamera's thread: validate (cheap), hand over, never wait.
+        if (frame_defect(frame.fourcc, frame.width, frame.height, frame.bytes_per_line,
+                         frame.bytes)) {
+          ++refused_;
+        } else if (slot_.put(std::move(frame))) {
+          ++replaced_;
+        }
+      });
+      std::lock_guard status_lock(mutex_);
+      if (lost_once) ++status_.reconnects;
+      status_.state = SourceState::streaming;
+      active_id_ = camera->id();
+    } catch (const std::exception& e) {
+      // The session undid its steps; a new manager may see a camera this one cannot open.
+      set_state(lost_once ? SourceState::disconnected : SourceState::waiting, e.what());
+      restart = std::chrono::steady_clock::now() - manager_started >= kRestart;
+    }
+  }
+
   void run() {
     std::shared_ptr<libcamera::CameraManager> manager;
+    auto manager_started = std::chrono::steady_clock::now();
     std::unique_ptr<LibcameraSession> session;
     bool lost_once = false;
     std::unique_lock lock(mutex_);
     while (!stop_) {
+      rescan_ = false;
       lock.unlock();
       if (!manager) {
-        try {
-          manager = shared_camera_manager();
-        } catch (const Error& e) {
-          set_state(SourceState::waiting, e.what());
+        manager = start_manager();
+        manager_started = std::chrono::steady_clock::now();
+      }
+      bool restart = false;
+      if (session) {
+        if (const std::string why = loss(*session, camera_id()); !why.empty()) {
+          session.reset();  // stop (when it can), free buffers, release the camera
+          lost_once = true;
+          restart = true;
+          set_state(SourceState::disconnected, why);
         }
       }
-      if (manager && session && session->disconnected()) {
-        session.reset();  // stop, free buffers, release the camera
-        lost_once = true;
-        set_state(SourceState::disconnected, "camera " + wanted_ + " disconnected");
+      if (manager && !session && !restart) {
+        open_session(*manager, session, lost_once, manager_started, restart);
       }
-      if (manager && !session) {
-        if (auto camera = find_camera(*manager)) {
-          try {
-            session = std::make_unique<LibcameraSession>(camera, options_, [this](RawFrame frame) {
-              // On libcamera's thread: validate (cheap), hand over, never wait.
-              if (frame_defect(frame.fourcc, frame.width, frame.height, frame.bytes_per_line,
-                               frame.bytes)) {
-                ++refused_;
-              } else if (slot_.put(std::move(frame))) {
-                ++replaced_;
-              }
-            });
-            std::lock_guard status_lock(mutex_);
-            if (lost_once) ++status_.reconnects;
-            status_.state = SourceState::streaming;
-            active_id_ = camera->id();
-          } catch (const std::exception& e) {
-            set_state(lost_once ? SourceState::disconnected : SourceState::waiting, e.what());
-          }
-        } else {
-          set_state(lost_once ? SourceState::disconnected : SourceState::waiting,
-                    "waiting for camera " + wanted_);
-        }
-      }
+      if (restart) end_manager(manager);  // after the session: its camera dies with the manager
       lock.lock();
-      wake_.wait_for(lock, kRescan, [&] { return stop_; });
+      if (restart) continue;  // enumerate again now
+      wake_.wait_for(lock, session ? kWatch : kRescan, [&] { return stop_ || rescan_; });
     }
     lock.unlock();
     session.reset();  // before the manager: a camera must be released while its manager runs
+    end_manager(manager);
   }
 
   const LibcameraOptions options_;
@@ -129,6 +205,7 @@ class LibcameraSource final : public Source {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;
+  bool rescan_ = false;  // a camera was added: look now
   SourceStatus status_;
   std::string active_id_;
   std::uint64_t delivered_ = 0;
