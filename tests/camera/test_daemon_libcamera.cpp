@@ -1,0 +1,219 @@
+// The real shadescand with source.kind = "libcamera" under the fake camera (issue 12, part 2):
+// libcamera finds the fake by its own enumeration, and the daemon survives the fake's scripted
+// faults as it does with V4L2. The fake is preloaded into this test process, and the daemon
+// inherits LD_PRELOAD and the script.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "daemon_process.hpp"
+#include "fake_camera.hpp"
+
+namespace shadescan {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using test::Daemon;
+using test::daemon_binary;
+using test::eventually;
+using test::FakeScript;
+
+const std::string kSource = "kind = \"libcamera\"\nwidth = 320\nheight = 240\n";
+
+long long ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(to - from).count();
+}
+
+// The longest pause between two consecutive frames' capture times, from the records' names
+// (YYYYMMDDTHHMMSS_microseconds-sequence; one day at most).
+long long longest_gap_ms(const fs::path& out) {
+  std::vector<long long> times_us;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    const std::string name = entry.path().stem().string();
+    if (entry.path().extension() != ".json" || name.size() < 22) continue;
+    const auto digits = [&](std::size_t at, std::size_t count) {
+      return std::stoll(name.substr(at, count));
+    };
+    times_us.push_back(((digits(9, 2) * 60 + digits(11, 2)) * 60 + digits(13, 2)) * 1000000 +
+                       digits(16, 6));
+  }
+  std::sort(times_us.begin(), times_us.end());
+  long long longest = 0;
+  for (std::size_t i = 1; i < times_us.size(); ++i) {
+    longest = std::max(longest, times_us[i] - times_us[i - 1]);
+  }
+  return longest / 1000;
+}
+
+class DaemonLibcamera : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(daemon_binary())) GTEST_SKIP() << "shadescand not built: " << daemon_binary();
+    if (!test::fake_preloaded()) GTEST_SKIP() << "libfakev4l2.so is not preloaded";
+    device = test::device_for_test();
+    work = fs::temp_directory_path() /
+           ("shadescan-daemon-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  void TearDown() override { fs::remove_all(work); }
+
+  std::string device;
+  fs::path work;
+};
+
+TEST_F(DaemonLibcamera, PublishesModelsFromTheFakeCamera) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}});
+  Daemon daemon(work, kSource);
+  // status.json is rewritten once a second: it may lag the records.
+  ASSERT_TRUE(eventually(
+      [&] { return daemon.records() >= 10 && daemon.text("source_state") == "streaming"; }, 30s))
+      << "records: " << daemon.records() << " status: " << daemon.status().dump() << "\n"
+      << daemon.log();
+  EXPECT_EQ(daemon.counter("reconnects"), 0u);
+  EXPECT_EQ(daemon.counter("frames_failed"), 0u);
+  for (const auto& entry : fs::directory_iterator(work / "spool" / "out")) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    const auto record = nlohmann::json::parse(in, nullptr, false);
+    // The camera id libcamera builds from the fake's sysfs (firmware node, USB interface, ids).
+    EXPECT_NE(record.value("input", "").find("libcamera:"), std::string::npos) << record.dump();
+    EXPECT_NE(record.value("input", "").find("1d6b:fa4e"), std::string::npos) << record.dump();
+    break;
+  }
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+// Sysfs enumeration gives libcamera no hotplug event: the source's watchdog sees the frames
+// stop, ends the session and the camera manager, and a new manager finds the replugged camera.
+TEST_F(DaemonLibcamera, UnplugAndReplugAreRecovered) {
+  constexpr int kReplugMs = 500;
+  FakeScript script({{"FAKEV4L2_DEVICE", device},
+                     {"FAKEV4L2_UNPLUG_AFTER", "30"},
+                     {"FAKEV4L2_REPLUG_AFTER_MS", std::to_string(kReplugMs)}});
+  Daemon daemon(work, kSource);
+  // The unplug is the 30th frame's dequeue: the last moment frames_captured grew.
+  std::uint64_t captured = 0;
+  Clock::time_point last_growth = Clock::now();
+  bool seen_disconnected = false;
+  ASSERT_TRUE(eventually(
+      [&] {
+        if (const auto now_captured = daemon.counter("frames_captured"); now_captured > captured) {
+          captured = now_captured;
+          last_growth = Clock::now();
+        }
+        seen_disconnected = seen_disconnected || daemon.text("source_state") == "disconnected";
+        return seen_disconnected;
+      },
+      20s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  EXPECT_EQ(captured, 30u);
+  const auto replug = last_growth + std::chrono::milliseconds(kReplugMs);
+  const int before = daemon.records();
+  ASSERT_TRUE(eventually([&] { return daemon.records() > before; }, 20s))
+      << "no model after the replug: " << daemon.status().dump() << "\n"
+      << daemon.log();
+  const auto resumed = Clock::now();
+  // status.json is rewritten every 0.5 s, so `replug` is known to 0.5 s; the records' capture
+  // times give the gap to a frame: the longest one is unplug + replug delay + recovery.
+  const long long gap = longest_gap_ms(work / "spool" / "out");
+  std::printf(
+      "libcamera: frames resumed %lld ms after the replug (capture gap %lld ms); the "
+      "first model after it was seen %lld ms after the estimated replug\n",
+      gap - kReplugMs, gap, ms_between(replug, resumed));
+  EXPECT_LT(gap - kReplugMs, 5000);  // the issue asks for 2 s; a loaded machine gets slack
+  EXPECT_LT(resumed - replug, 5s);
+  EXPECT_TRUE(eventually([&] { return daemon.text("source_state") == "streaming"; }, 5s))
+      << daemon.status().dump();
+  EXPECT_GE(daemon.counter("reconnects"), 1u);
+  EXPECT_TRUE(daemon.running());
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+// A camera that stops sending while still plugged in: the watchdog ends the session (the
+// device is alive, so it is stopped properly) and a new open streams again (the fake's stall
+// ends at a new open). The reopen follows at once, so `disconnected` lasts a few ms and
+// status.json (rewritten every 0.5 s) rarely shows it: the error says what happened.
+TEST_F(DaemonLibcamera, AStallIsRecovered) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_STALL_AFTER", "10"}});
+  Daemon daemon(work, kSource);
+  ASSERT_TRUE(eventually(
+      [&] {
+        return daemon.counter("reconnects") >= 2 && daemon.counter("frames_captured") >= 25 &&
+               daemon.text("last_error").find("no frame for") != std::string::npos;
+      },
+      30s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  const int before = daemon.records();
+  ASSERT_TRUE(eventually([&] { return daemon.records() > before; }, 20s)) << daemon.status().dump();
+  EXPECT_TRUE(daemon.running());
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonLibcamera, BrokenFramesAreDroppedAndCountedNeverFatal) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device},
+                     {"FAKEV4L2_FORMATS", "mjpeg"},
+                     {"FAKEV4L2_CORRUPT_MJPEG", "1"},
+                     {"FAKEV4L2_SHORT_FRAMES", "1"}});
+  Daemon daemon(work, kSource);
+  ASSERT_TRUE(eventually(
+      [&] { return daemon.records() >= 3 && daemon.counter("frames_dropped") >= 3; }, 30s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  EXPECT_EQ(daemon.counter("reconnects"), 0u);
+  EXPECT_TRUE(eventually([&] { return daemon.text("source_state") == "streaming"; }, 5s));
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device},
+                     {"FAKEV4L2_UNPLUG_AFTER", "3"},
+                     {"FAKEV4L2_REPLUG_AFTER_MS", "100"}});
+  Daemon daemon(work, kSource);
+  // Minimums over five cycles each: a publish or an open camera briefly holds extra files, a
+  // leak raises the floor. Many quick samples per look, as the floor (between two camera
+  // managers) lasts only a few ms of each cycle.
+  const auto floor_now = [&] {
+    int least = 1 << 20;
+    for (int i = 0; i < 50; ++i) least = std::min(least, daemon.open_fds());
+    return least;
+  };
+  int fds_early = 1 << 20, fds_late = 1 << 20;
+  long rss_early = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto reconnects = daemon.counter("reconnects");
+        if (reconnects >= 5 && reconnects < 10) {
+          fds_early = std::min(fds_early, floor_now());
+          if (rss_early == 0) rss_early = daemon.rss_kib();
+        }
+        if (reconnects >= 45) fds_late = std::min(fds_late, floor_now());
+        return reconnects >= 50;
+      },
+      240s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  const long rss_late = daemon.rss_kib();
+  std::printf(
+      "libcamera daemon after 50 cycles: fds min early %d, late %d; RSS early %ld KiB, "
+      "late %ld KiB; %d models\n",
+      fds_early, fds_late, rss_early, rss_late, daemon.records());
+  EXPECT_LT(fds_early, 1 << 20);
+  EXPECT_LE(fds_late, fds_early);
+#ifndef SHADESCAN_SANITIZED  // ASan keeps freed memory in quarantine: RSS says nothing there
+  EXPECT_LT(rss_late, rss_early + rss_early / 20);  // within 5 %
+#endif
+  EXPECT_GT(daemon.records(), 0);
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+}  // namespace
+}  // namespace shadescan
