@@ -179,7 +179,9 @@ FakeMedia::~FakeMedia() {
 }
 
 int FakeMedia::lock(int cmd, off_t length) {
+  // Open only while locked: a real node's lock costs no file, and fd counts stay comparable.
   if (lock_fd_ < 0) {
+    if (cmd == F_ULOCK) return 0;
     lock_fd_ = real::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
     if (lock_fd_ < 0) return -errno;
   }
@@ -190,8 +192,9 @@ int FakeMedia::lock(int cmd, off_t length) {
   int op = F_SETLK;
   switch (cmd) {
     case F_ULOCK:
-      range.l_type = F_UNLCK;
-      break;
+      real::close(lock_fd_);  // releases this process's locks on the file
+      lock_fd_ = -1;
+      return 0;
     case F_LOCK:
       range.l_type = F_WRLCK;
       op = F_SETLKW;
@@ -206,7 +209,11 @@ int FakeMedia::lock(int cmd, off_t length) {
     default:
       return -EINVAL;
   }
-  return fcntl(lock_fd_, op, &range) == 0 ? 0 : -errno;
+  if (fcntl(lock_fd_, op, &range) == 0) return 0;
+  const int error = errno;
+  real::close(lock_fd_);
+  lock_fd_ = -1;
+  return -error;
 }
 
 int FakeMedia::ioctl(unsigned long request, void* arg) {

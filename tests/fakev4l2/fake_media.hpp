@@ -28,7 +28,7 @@ class FakeMedia {
 
  private:
   std::string lock_path_;
-  int lock_fd_ = -1;  // opened at the first lock
+  int lock_fd_ = -1;  // open while this file holds the lock
   PlugState& plug_;
   std::uint64_t generation_;  // the plug-in this file belongs to: after an unplug, ENODEV
 };
