@@ -25,12 +25,16 @@ struct CamRun {
   std::string output;
 };
 
-// Runs cam under the fake (timeout guards against a hang), capturing stdout and stderr.
+// Runs cam under the fake (timeout guards against a hang), capturing stdout and stderr. Each
+// test has its own device path: the fake's media node lock is shared by every process of one
+// path, as a real camera's is, and tests run in parallel.
 CamRun cam(const fs::path& work, const std::string& env, const std::string& args) {
   const fs::path log = work / "cam.txt";
-  const std::string command = "env LD_PRELOAD=" FAKEV4L2_LIBRARY
-                              " FAKEV4L2_DEVICE=/dev/video-fake0 " +
-                              env + " timeout 60 cam " + args + " > " + log.string() + " 2>&1";
+  const std::string device = std::string{"/dev/video-cam-"} +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string command = "env LD_PRELOAD=" FAKEV4L2_LIBRARY " FAKEV4L2_DEVICE=" + device +
+                              " " + env + " timeout 60 cam " + args + " > " + log.string() +
+                              " 2>&1";
   CamRun run;
   const int rc = std::system(command.c_str());
   run.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
