@@ -173,6 +173,34 @@ TEST_F(DaemonLibcamera, BrokenFramesAreDroppedAndCountedNeverFatal) {
   EXPECT_EQ(daemon.terminate().first, 0);
 }
 
+// Opens that fail at the device (buffer allocation, then start) are retried until one works.
+TEST_F(DaemonLibcamera, FailedOpensAreRetried) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_FAIL_ONCE", "reqbufs,streamon"}});
+  Daemon daemon(work, kSource);
+  ASSERT_TRUE(eventually(
+      [&] { return daemon.records() >= 3 && daemon.text("source_state") == "streaming"; }, 30s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  // The second failure is the last error; a loss was never seen, so no reconnect is counted.
+  EXPECT_NE(daemon.text("last_error").find("start: Input/output error"), std::string::npos)
+      << daemon.text("last_error");
+  EXPECT_EQ(daemon.counter("reconnects"), 0u);
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
+TEST_F(DaemonLibcamera, SigtermDuringAStallExitsWithinFiveSeconds) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_STALL_AFTER", "3"}});
+  Daemon daemon(work, kSource);
+  ASSERT_TRUE(eventually([&] { return daemon.counter("frames_captured") >= 3; }, 20s))
+      << daemon.status().dump();
+  std::this_thread::sleep_for(500ms);  // inside the stall, before the watchdog's 1 s
+  const auto [code, took] = daemon.terminate();
+  std::printf("exit after SIGTERM during a libcamera stall: %lld ms\n",
+              static_cast<long long>(took.count()));
+  EXPECT_EQ(code, 0);
+  EXPECT_LT(took, 5s);
+}
+
 TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
   FakeScript script({{"FAKEV4L2_DEVICE", device},
                      {"FAKEV4L2_UNPLUG_AFTER", "3"},
