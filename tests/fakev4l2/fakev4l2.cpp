@@ -75,7 +75,9 @@
 // video node, its DEVNAME, is video99: libcamera opens /dev/video99, which the fake answers
 // as FAKEV4L2_DEVICE (an alias, as a udev symlink would be). What differs from a real camera:
 //   hotplug             sysfs enumeration has none: libcamera learns of an unplug only from
-//                       failing ioctls, and of a replug only from a new CameraManager
+//                       failing ioctls (the QBUF of the next requeue fails, and libcamera
+//                       cancels that buffer), and of a replug only from a new CameraManager,
+//                       which is how shadescan's libcamera source recovers under the fake
 //   unplug while        the dead node stays readable and DQBUF says ENODEV, so libcamera's
 //   streaming           event loop calls DQBUF (and logs its failure) at every turn; a real
 //                       node that was unregistered polls POLLERR|POLLHUP|POLLPRI without
