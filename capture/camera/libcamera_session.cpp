@@ -36,8 +36,9 @@ const Conversion kConversions[] = {
 }  // namespace
 
 LibcameraSession::LibcameraSession(std::shared_ptr<libcamera::Camera> camera,
-                                   const LibcameraOptions& options, FrameSink on_frame)
-    : camera_(std::move(camera)), on_frame_(std::move(on_frame)) {
+                                   const LibcameraOptions& options, FrameSink on_frame,
+                                   std::function<void()> on_lost)
+    : camera_(std::move(camera)), on_frame_(std::move(on_frame)), on_lost_(std::move(on_lost)) {
   try {
     open(options);
   } catch (...) {
@@ -55,7 +56,10 @@ void LibcameraSession::open(const LibcameraOptions& options) {
   };
   if (const int rc = camera_->acquire(); rc != 0) fail("acquire", rc);
   acquired_ = true;
-  camera_->disconnected.connect(this, [this] { disconnected_ = true; });
+  camera_->disconnected.connect(this, [this] {
+    disconnected_ = true;
+    if (on_lost_) on_lost_();
+  });
   configure(options);
 
   allocator_ = std::make_unique<libcamera::FrameBufferAllocator>(camera_);
@@ -190,7 +194,7 @@ void LibcameraSession::on_buffer_completed(libcamera::Request* request,
   if (request == probe_) {
     probe_cancelled_ = true;
   } else if (!closing_) {
-    buffer_refused_ = true;
+    if (!buffer_refused_.exchange(true) && on_lost_) on_lost_();
   }
 }
 

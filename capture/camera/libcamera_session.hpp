@@ -36,9 +36,11 @@ class LibcameraSession {
  public:
   using FrameSink = std::function<void(RawFrame)>;
 
-  // Throws Error(device) naming the camera and the step that failed.
+  // Throws Error(device) naming the camera and the step that failed. on_lost, if given, is
+  // called (on libcamera's thread, must not block) when disconnected() or buffer_refused()
+  // becomes true, so that the owner need not poll for it.
   LibcameraSession(std::shared_ptr<libcamera::Camera> camera, const LibcameraOptions& options,
-                   FrameSink on_frame);
+                   FrameSink on_frame, std::function<void()> on_lost = {});
   ~LibcameraSession();
   LibcameraSession(const LibcameraSession&) = delete;
   LibcameraSession& operator=(const LibcameraSession&) = delete;
@@ -73,6 +75,7 @@ class LibcameraSession {
 
   std::shared_ptr<libcamera::Camera> camera_;
   FrameSink on_frame_;
+  std::function<void()> on_lost_;
   bool acquired_ = false;
   bool started_ = false;
   std::atomic<bool> disconnected_{false};
