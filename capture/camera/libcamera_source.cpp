@@ -13,9 +13,10 @@
 // events too.
 //
 //   waiting ──camera found, session opens──▶ streaming ──disconnected/stall──▶ disconnected
-//      ▲  └─ none: new manager every kRestart     ▲                              │
+//      ▲  └─ none: new manager (back-off)         ▲                              │
 //      │                                         └──── session reopens ◀─────────┘
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -33,10 +34,14 @@ namespace shadescan {
 namespace {
 
 // How often a missing camera is looked for again (libcamera's hotplug updates cameras(), and
-// cameraAdded wakes the watcher at once), and how often a running session is checked.
+// cameraAdded wakes the watcher at once), and how often a running session's watchdog looks (a
+// disconnect or a refused buffer wakes the watcher at once: until the session ends, libcamera
+// spins on the dead device's fd).
 constexpr std::chrono::milliseconds kRescan{500};
 constexpr std::chrono::milliseconds kWatch{100};
-// A manager that has found nothing for this long is replaced, to enumerate again.
+// A manager that has found no camera it could open is replaced, to enumerate again: first
+// kFirstRestart after a loss, then after twice as long each time, up to kRestart.
+constexpr std::chrono::milliseconds kFirstRestart{100};
 constexpr std::chrono::milliseconds kRestart{1000};
 // No frame for this long is a lost camera (a UVC camera at its slowest sends 5 fps).
 constexpr std::chrono::milliseconds kStallLimit{1000};
@@ -130,40 +135,50 @@ class LibcameraSource final : public Source {
     manager.reset();  // the last holder's reset stops it and destroys its cameras
   }
 
-  void open_session(libcamera::CameraManager& manager, std::unique_ptr<LibcameraSession>& session,
-                    bool lost_once, std::chrono::steady_clock::time_point manager_started,
-                    bool& restart) {
+  // False when there is no camera, or it does not open (the state and error say which).
+  bool open_session(libcamera::CameraManager& manager, std::unique_ptr<LibcameraSession>& session,
+                    bool lost_once) {
     const auto camera = find_camera(manager);
     if (!camera) {
       set_state(lost_once ? SourceState::disconnected : SourceState::waiting,
                 "waiting for camera " + wanted_);
-      restart = std::chrono::steady_clock::now() - manager_started >= kRestart;
-      return;
+      return false;
     }
     try {
-      session = std::make_unique<LibcameraSession>(camera, options_, [this](RawFrame frame) {
-        // On libcamera's thread: validate (cheap), hand over, never wait.
-        if (frame_defect(frame.fourcc, frame.width, frame.height, frame.bytes_per_line,
-                         frame.bytes)) {
-          ++refused_;
-        } else if (slot_.put(std::move(frame))) {
-          ++replaced_;
-        }
-      });
+      session = std::make_unique<LibcameraSession>(
+          camera, options_,
+          [this](RawFrame frame) {
+            // On libcamera's thread: validate (cheap), hand over, never wait.
+            if (frame_defect(frame.fourcc, frame.width, frame.height, frame.bytes_per_line,
+                             frame.bytes)) {
+              ++refused_;
+            } else if (slot_.put(std::move(frame))) {
+              ++replaced_;
+            }
+          },
+          [this] {
+            // On libcamera's thread: wake the watcher (which holds mutex_ only briefly).
+            std::lock_guard lock(mutex_);
+            rescan_ = true;
+            wake_.notify_all();
+          });
       std::lock_guard status_lock(mutex_);
       if (lost_once) ++status_.reconnects;
       status_.state = SourceState::streaming;
       active_id_ = camera->id();
+      return true;
     } catch (const std::exception& e) {
       // The session undid its steps; a new manager may see a camera this one cannot open.
       set_state(lost_once ? SourceState::disconnected : SourceState::waiting, e.what());
-      restart = std::chrono::steady_clock::now() - manager_started >= kRestart;
+      return false;
     }
   }
 
   void run() {
+    using Clock = std::chrono::steady_clock;
     std::shared_ptr<libcamera::CameraManager> manager;
-    auto manager_started = std::chrono::steady_clock::now();
+    auto manager_started = Clock::now();
+    auto restart_delay = kRestart;
     std::unique_ptr<LibcameraSession> session;
     bool lost_once = false;
     std::unique_lock lock(mutex_);
@@ -172,7 +187,7 @@ class LibcameraSource final : public Source {
       lock.unlock();
       if (!manager) {
         manager = start_manager();
-        manager_started = std::chrono::steady_clock::now();
+        manager_started = Clock::now();
       }
       bool restart = false;
       if (session) {
@@ -180,16 +195,23 @@ class LibcameraSource final : public Source {
           session.reset();  // stop (when it can), free buffers, release the camera
           lost_once = true;
           restart = true;
+          restart_delay = kFirstRestart;
           set_state(SourceState::disconnected, why);
         }
       }
-      if (manager && !session && !restart) {
-        open_session(*manager, session, lost_once, manager_started, restart);
+      if (manager && !session && !restart && !open_session(*manager, session, lost_once) &&
+          Clock::now() - manager_started >= restart_delay) {
+        restart = true;
+        restart_delay = std::min(restart_delay * 2, kRestart);
       }
       if (restart) end_manager(manager);  // after the session: its camera dies with the manager
       lock.lock();
       if (restart) continue;  // enumerate again now
-      wake_.wait_for(lock, session ? kWatch : kRescan, [&] { return stop_ || rescan_; });
+      const auto until_restart = std::chrono::duration_cast<std::chrono::milliseconds>(
+          manager_started + restart_delay - Clock::now());
+      const auto wait =
+          session ? kWatch : std::clamp(until_restart, std::chrono::milliseconds{10}, kRescan);
+      wake_.wait_for(lock, wait, [&] { return stop_ || rescan_; });
     }
     lock.unlock();
     session.reset();  // before the manager: a camera must be released while its manager runs
@@ -205,7 +227,7 @@ class LibcameraSource final : public Source {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;
-  bool rescan_ = false;  // a camera was added: look now
+  bool rescan_ = false;  // a camera was added, or the session lost its camera: look now
   SourceStatus status_;
   std::string active_id_;
   std::uint64_t delivered_ = 0;
