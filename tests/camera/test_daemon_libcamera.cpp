@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,17 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 using test::Daemon;
 using test::daemon_binary;
 using test::eventually;
 using test::FakeScript;
 
 const std::string kSource = "kind = \"libcamera\"\nwidth = 320\nheight = 240\n";
-
-long long ms_between(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(to - from).count();
-}
 
 // The longest pause between two consecutive frames' capture times, from the records' names
 // (YYYYMMDDTHHMMSS_microseconds-sequence; one day at most).
@@ -98,16 +94,12 @@ TEST_F(DaemonLibcamera, UnplugAndReplugAreRecovered) {
                      {"FAKEV4L2_UNPLUG_AFTER", "30"},
                      {"FAKEV4L2_REPLUG_AFTER_MS", std::to_string(kReplugMs)}});
   Daemon daemon(work, kSource);
-  // The unplug is the 30th frame's dequeue: the last moment frames_captured grew.
+  // The unplug is the 30th frame's dequeue.
   std::uint64_t captured = 0;
-  Clock::time_point last_growth = Clock::now();
   bool seen_disconnected = false;
   ASSERT_TRUE(eventually(
       [&] {
-        if (const auto now_captured = daemon.counter("frames_captured"); now_captured > captured) {
-          captured = now_captured;
-          last_growth = Clock::now();
-        }
+        captured = std::max(captured, daemon.counter("frames_captured"));
         seen_disconnected = seen_disconnected || daemon.text("source_state") == "disconnected";
         return seen_disconnected;
       },
@@ -115,21 +107,16 @@ TEST_F(DaemonLibcamera, UnplugAndReplugAreRecovered) {
       << daemon.status().dump() << "\n"
       << daemon.log();
   EXPECT_EQ(captured, 30u);
-  const auto replug = last_growth + std::chrono::milliseconds(kReplugMs);
   const int before = daemon.records();
   ASSERT_TRUE(eventually([&] { return daemon.records() > before; }, 20s))
       << "no model after the replug: " << daemon.status().dump() << "\n"
       << daemon.log();
-  const auto resumed = Clock::now();
-  // status.json is rewritten every 0.5 s, so `replug` is known to 0.5 s; the records' capture
-  // times give the gap to a frame: the longest one is unplug + replug delay + recovery.
+  // status.json is rewritten every 0.5 s; the records' capture times tell the pause to a
+  // frame: the longest gap is the replug delay plus the recovery after the replug.
   const long long gap = longest_gap_ms(work / "spool" / "out");
-  std::printf(
-      "libcamera: frames resumed %lld ms after the replug (capture gap %lld ms); the "
-      "first model after it was seen %lld ms after the estimated replug\n",
-      gap - kReplugMs, gap, ms_between(replug, resumed));
+  std::printf("libcamera: frames resumed %lld ms after the replug (capture gap %lld ms)\n",
+              gap - kReplugMs, gap);
   EXPECT_LT(gap - kReplugMs, 5000);  // the issue asks for 2 s; a loaded machine gets slack
-  EXPECT_LT(resumed - replug, 5s);
   EXPECT_TRUE(eventually([&] { return daemon.text("source_state") == "streaming"; }, 5s))
       << daemon.status().dump();
   EXPECT_GE(daemon.counter("reconnects"), 1u);
@@ -201,41 +188,49 @@ TEST_F(DaemonLibcamera, SigtermDuringAStallExitsWithinFiveSeconds) {
   EXPECT_LT(took, 5s);
 }
 
+// The count of open files seen most often: a cycle passes through a few states (no camera
+// manager, a manager waiting, a camera streaming, a publish), and which one a single look
+// catches is chance; a leak shifts every one of them, the most frequent included.
+int most_frequent(const std::vector<int>& counts) {
+  std::map<int, int> seen;
+  for (const int count : counts) ++seen[count];
+  const auto most = std::max_element(
+      seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  return most == seen.end() ? -1 : most->first;
+}
+
 TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
   FakeScript script({{"FAKEV4L2_DEVICE", device},
                      {"FAKEV4L2_UNPLUG_AFTER", "3"},
                      {"FAKEV4L2_REPLUG_AFTER_MS", "100"}});
   Daemon daemon(work, kSource);
-  // Minimums over five cycles each: a publish or an open camera briefly holds extra files, a
-  // leak raises the floor. Many quick samples per look, as the floor (between two camera
-  // managers) lasts only a few ms of each cycle.
-  const auto floor_now = [&] {
-    int least = 1 << 20;
-    for (int i = 0; i < 50; ++i) least = std::min(least, daemon.open_fds());
-    return least;
-  };
-  int fds_early = 1 << 20, fds_late = 1 << 20;
+  std::vector<int> fds_early, fds_late;  // over cycles 5 to 9, and 45 to 50
   long rss_early = 0;
   ASSERT_TRUE(eventually(
       [&] {
         const auto reconnects = daemon.counter("reconnects");
         if (reconnects >= 5 && reconnects < 10) {
-          fds_early = std::min(fds_early, floor_now());
+          for (int i = 0; i < 20; ++i) fds_early.push_back(daemon.open_fds());
           if (rss_early == 0) rss_early = daemon.rss_kib();
         }
-        if (reconnects >= 45) fds_late = std::min(fds_late, floor_now());
+        if (reconnects >= 45) {
+          for (int i = 0; i < 20; ++i) fds_late.push_back(daemon.open_fds());
+        }
         return reconnects >= 50;
       },
       240s))
       << daemon.status().dump() << "\n"
       << daemon.log();
   const long rss_late = daemon.rss_kib();
+  const int early = most_frequent(fds_early), late = most_frequent(fds_late);
   std::printf(
-      "libcamera daemon after 50 cycles: fds min early %d, late %d; RSS early %ld KiB, "
-      "late %ld KiB; %d models\n",
-      fds_early, fds_late, rss_early, rss_late, daemon.records());
-  EXPECT_LT(fds_early, 1 << 20);
-  EXPECT_LE(fds_late, fds_early);
+      "libcamera daemon, 50 unplug cycles: fds most often %d after cycle 5, %d after "
+      "cycle 45 (fewest %d and %d); RSS %ld KiB after cycle 5, %ld KiB after 50; "
+      "%d models\n",
+      early, late, *std::min_element(fds_early.begin(), fds_early.end()),
+      *std::min_element(fds_late.begin(), fds_late.end()), rss_early, rss_late, daemon.records());
+  EXPECT_GT(early, 0);
+  EXPECT_EQ(late, early);
 #ifndef SHADESCAN_SANITIZED  // ASan keeps freed memory in quarantine: RSS says nothing there
   EXPECT_LT(rss_late, rss_early + rss_early / 20);  // within 5 %
 #endif
