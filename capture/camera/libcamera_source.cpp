@@ -9,8 +9,8 @@
 // stops sending while still plugged in. After a loss the session AND the camera manager end: a
 // manager that got no event still holds the dead camera (its video node opened once, at
 // enumeration), and only a new manager enumerates again. For the same reason a manager that finds
-// no camera is replaced every kRestart, so a camera plugged in later is found without hotplug
-// events too.
+// no camera it can open is replaced, with back-off (kFirstRestart doubling to kRestart), so a
+// camera plugged in later is found without hotplug events too.
 //
 //   waiting ──camera found, session opens──▶ streaming ──disconnected/stall──▶ disconnected
 //      ▲  └─ none: new manager (back-off)         ▲                              │
