@@ -40,7 +40,8 @@
 //                                     calls it; later calls work): s_fmt, try_fmt and streamon
 //                                     with EIO, reqbufs with ENOMEM (REQBUFS(0), which frees,
 //                                     never fails). For a test of every step of an open failing
-//                                     once and the retry succeeding
+//                                     once and the retry succeeding (under libcamera, its
+//                                     enumeration's own TRY_FMT takes a try_fmt failure)
 // Opened without O_NONBLOCK, DQBUF blocks until a frame is ready, as with a real driver.
 // lockf/lockf64 on the media node (libcamera's Camera::acquire locks the media device) lock a
 // file every process shares, $TMPDIR/fakev4l2-<device path with / as _>.lock: each process's

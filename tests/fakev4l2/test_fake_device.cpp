@@ -10,6 +10,7 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -44,8 +45,8 @@ class FakeDevice : public ::testing::Test {
     setenv("FAKEV4L2_DEVICE", path.c_str(), 1);
   }
   void TearDown() override {
-    for (const char* name :
-         {"FAKEV4L2_DEVICE", "FAKEV4L2_UNPLUG_AFTER", "FAKEV4L2_REPLUG_AFTER_MS"}) {
+    for (const char* name : {"FAKEV4L2_DEVICE", "FAKEV4L2_UNPLUG_AFTER", "FAKEV4L2_REPLUG_AFTER_MS",
+                             "FAKEV4L2_FAIL_ONCE"}) {
       unsetenv(name);
     }
   }
@@ -336,3 +337,70 @@ TEST_F(FakeDevice, ExportedBuffersAreImportedAndFilled) {
 }
 
 }  // namespace
+
+namespace {
+
+int reqbufs(int fd, unsigned count) {
+  v4l2_requestbuffers request{};
+  request.count = count;
+  request.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  request.memory = V4L2_MEMORY_MMAP;
+  return ioctl(fd, VIDIOC_REQBUFS, &request) == 0 ? 0 : errno;
+}
+
+int s_fmt(int fd) {
+  v4l2_format format{};
+  format.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  format.fmt.pix.width = 320;
+  format.fmt.pix.height = 240;
+  format.fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;
+  return ioctl(fd, VIDIOC_S_FMT, &format) == 0 ? 0 : errno;
+}
+
+// In a child process: whether lockf(F_TLOCK) of the media node succeeds there (exit 0) or not.
+bool child_can_lock_media() {
+  const pid_t child = fork();
+  if (child == 0) {
+    const int fd = open("/dev/media99", O_RDWR);
+    _exit(fd >= 0 && lockf(fd, F_TLOCK, 0) == 0 ? 0 : 1);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+}  // namespace
+
+TEST_F(FakeDevice, FailOnceFailsEachNamedIoctlOnceForThePath) {
+  setenv("FAKEV4L2_FAIL_ONCE", "s_fmt,reqbufs", 1);
+  const int fd = open(path.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(s_fmt(fd), EIO);
+  EXPECT_EQ(s_fmt(fd), 0);
+  EXPECT_EQ(reqbufs(fd, 0), 0);  // freeing never fails
+  EXPECT_EQ(reqbufs(fd, 4), ENOMEM);
+  EXPECT_EQ(reqbufs(fd, 4), 0);
+  EXPECT_EQ(reqbufs(fd, 0), 0);
+  close(fd);
+  const int again = open(path.c_str(), O_RDWR);  // once per path, not per open
+  ASSERT_GE(again, 0);
+  EXPECT_EQ(s_fmt(again), 0);
+  EXPECT_EQ(reqbufs(again, 4), 0);
+  EXPECT_EQ(reqbufs(again, 0), 0);
+  close(again);
+}
+
+// A real media node's lockf is seen by every process; the fake's too (a shared lock file).
+TEST_F(FakeDevice, MediaNodeLockKeepsOtherProcessesOut) {
+  const int fd = open("/dev/media99", O_RDWR);
+  ASSERT_GE(fd, 0);
+  EXPECT_TRUE(child_can_lock_media());
+  ASSERT_EQ(lockf(fd, F_TLOCK, 0), 0);
+  EXPECT_EQ(lockf(fd, F_TLOCK, 0), 0);  // record locks never conflict within one process
+  EXPECT_FALSE(child_can_lock_media());
+  ASSERT_EQ(lockf(fd, F_ULOCK, 0), 0);
+  EXPECT_TRUE(child_can_lock_media());
+  ASSERT_EQ(lockf(fd, F_TLOCK, 0), 0);
+  close(fd);  // closing the node drops its lock, as the kernel does
+  EXPECT_TRUE(child_can_lock_media());
+}
