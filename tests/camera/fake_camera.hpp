@@ -18,11 +18,11 @@
 
 namespace shadescan::test {
 
-inline const char* kFakeVariables[] = {"FAKEV4L2_DEVICE",          "FAKEV4L2_FRAMES",
-                                       "FAKEV4L2_FORMATS",         "FAKEV4L2_UNPLUG_AFTER",
-                                       "FAKEV4L2_REPLUG_AFTER_MS", "FAKEV4L2_STALL_AFTER",
-                                       "FAKEV4L2_SHORT_FRAMES",    "FAKEV4L2_CORRUPT_MJPEG",
-                                       "FAKEV4L2_MJPEG_KEEP_DHT",  "FAKEV4L2_FAIL_ONCE"};
+inline const char* kFakeVariables[] = {
+    "FAKEV4L2_DEVICE",       "FAKEV4L2_FRAMES",          "FAKEV4L2_FORMATS",
+    "FAKEV4L2_UNPLUG_AFTER", "FAKEV4L2_REPLUG_AFTER_MS", "FAKEV4L2_STALL_AFTER",
+    "FAKEV4L2_SHORT_FRAMES", "FAKEV4L2_CORRUPT_MJPEG",   "FAKEV4L2_MJPEG_KEEP_DHT",
+    "FAKEV4L2_FAIL_ONCE",    "FAKEV4L2_ERROR_AFTER"};
 
 // Sets the fake's script for one test; clears every FAKEV4L2_ variable before and after.
 class FakeScript {

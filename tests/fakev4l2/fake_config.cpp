@@ -86,6 +86,7 @@ FakeConfig read_fake_config() {
   config.unplug_after = env_number<std::uint64_t>("FAKEV4L2_UNPLUG_AFTER");
   config.replug_after_ms = env_number<std::int64_t>("FAKEV4L2_REPLUG_AFTER_MS");
   config.stall_after = env_number<std::uint64_t>("FAKEV4L2_STALL_AFTER");
+  config.error_after = env_number<std::uint64_t>("FAKEV4L2_ERROR_AFTER");
   config.short_frames = env_flag("FAKEV4L2_SHORT_FRAMES");
   config.corrupt_mjpeg = env_flag("FAKEV4L2_CORRUPT_MJPEG");
   config.keep_dht = env_flag("FAKEV4L2_MJPEG_KEEP_DHT");

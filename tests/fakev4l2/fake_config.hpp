@@ -16,6 +16,7 @@ struct FakeConfig {
   std::optional<std::uint64_t> unplug_after;    // FAKEV4L2_UNPLUG_AFTER frames
   std::optional<std::int64_t> replug_after_ms;  // FAKEV4L2_REPLUG_AFTER_MS
   std::optional<std::uint64_t> stall_after;     // FAKEV4L2_STALL_AFTER frames (per open)
+  std::optional<std::uint64_t> error_after;     // FAKEV4L2_ERROR_AFTER frames (per open)
   bool short_frames = false;                    // FAKEV4L2_SHORT_FRAMES
   bool corrupt_mjpeg = false;                   // FAKEV4L2_CORRUPT_MJPEG
   bool keep_dht = false;                        // FAKEV4L2_MJPEG_KEEP_DHT

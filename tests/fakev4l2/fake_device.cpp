@@ -491,6 +491,7 @@ void FakeDevice::describe(const FakeBuffer& buffer, std::uint32_t index, v4l2_bu
   if (buffer.queued) out.flags |= V4L2_BUF_FLAG_QUEUED;
   if (buffer.done) out.flags |= V4L2_BUF_FLAG_DONE;
   if (buffer.user_mappings > 0) out.flags |= V4L2_BUF_FLAG_MAPPED;
+  if (buffer.error) out.flags |= V4L2_BUF_FLAG_ERROR;
 }
 
 int FakeDevice::querybuf(v4l2_buffer& buffer) {
@@ -646,6 +647,7 @@ void FakeDevice::fill(FakeBuffer& buffer) {
       buffer.bytesused = static_cast<std::uint32_t>(size * 3 / 5);  // lost end: no EOI
     }
   }
+  buffer.error = config_.error_after && produced_this_open_ >= *config_.error_after;
   buffer.sequence = sequence_++;
   timespec now{};
   clock_gettime(CLOCK_MONOTONIC, &now);

@@ -61,6 +61,7 @@ struct FakeBuffer {
   bool queued = false;
   bool done = false;
   std::uint32_t bytesused = 0;
+  bool error = false;  // V4L2_BUF_FLAG_ERROR: uvcvideo's mark of a frame whose transfer failed
   std::uint32_t sequence = 0;
   timeval timestamp{};
   int user_mappings = 0;

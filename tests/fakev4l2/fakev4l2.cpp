@@ -30,6 +30,9 @@
 //                                     count restarts, so N/T script repeated unplug cycles)
 //   FAKEV4L2_STALL_AFTER=N            each open delivers N frames, then no more (poll times
 //                                     out) until the device is closed and opened again
+//   FAKEV4L2_ERROR_AFTER=N            each open delivers N good frames, then every frame has
+//                                     V4L2_BUF_FLAG_ERROR (as uvcvideo marks a frame whose USB
+//                                     transfer failed) until the device is opened again
 //   FAKEV4L2_SHORT_FRAMES=1           every odd-sequence frame has bytesused = half the payload
 //   FAKEV4L2_CORRUPT_MJPEG=1          odd-sequence MJPEG frames are damaged: sequence % 4 == 1
 //                                     loses its SOI, sequence % 4 == 3 is cut at 60% (no EOI)
