@@ -160,6 +160,25 @@ TEST_F(DaemonLibcamera, BrokenFramesAreDroppedAndCountedNeverFatal) {
   EXPECT_EQ(daemon.terminate().first, 0);
 }
 
+// A camera that keeps sending, but only frames its driver flags as damaged: the run of failed
+// requests ends the session (the device is alive: it is stopped), and a new open works.
+TEST_F(DaemonLibcamera, ARunOfFailedRequestsIsALostCamera) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_ERROR_AFTER", "10"}});
+  Daemon daemon(work, kSource);
+  ASSERT_TRUE(eventually(
+      [&] {
+        return daemon.counter("reconnects") >= 2 &&
+               daemon.text("last_error").find("requests in a row failed") != std::string::npos;
+      },
+      30s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  const int before = daemon.records();
+  ASSERT_TRUE(eventually([&] { return daemon.records() > before; }, 20s)) << daemon.status().dump();
+  EXPECT_EQ(daemon.counter("frames_failed"), 0u);  // flagged frames never reach the pipeline
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
 // Opens that fail at the device (buffer allocation, then start) are retried until one works.
 TEST_F(DaemonLibcamera, FailedOpensAreRetried) {
   FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_FAIL_ONCE", "reqbufs,streamon"}});
