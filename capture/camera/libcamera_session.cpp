@@ -109,9 +109,7 @@ void LibcameraSession::close() noexcept {
     drain();
     // stop() on a camera libcamera knows is disconnected does nothing (ENODEV); on a dead
     // device it does not know of, it aborts. Either way the camera stays running.
-    if (disconnected_ || probe_cancelled_) {
-      left_running_ = true;
-    } else {
+    if (!disconnected_ && !probe_cancelled_) {
       stopped = camera_->stop() == 0;  // completes every pending request as cancelled
     }
   }

@@ -57,9 +57,6 @@ class LibcameraSession {
   // True once libcamera cancelled a buffer while streaming: the requeue of a completed request
   // failed (QBUF), as it does at once when the device is unplugged. Reported without hotplug.
   bool buffer_refused() const { return buffer_refused_; }
-  // True after the destructor's probe found the device gone: the camera was left running, and
-  // its manager must end before the camera can be acquired again.
-  bool left_running() const { return left_running_; }
 
  private:
   // The constructor's steps; on any failure the constructor undoes them with close(), as the
@@ -79,7 +76,6 @@ class LibcameraSession {
   bool acquired_ = false;
   bool started_ = false;
   std::atomic<bool> disconnected_{false};
-  bool left_running_ = false;
   std::atomic<bool> closing_{false};  // from here on a cancelled buffer is the teardown's
   std::atomic<bool> buffer_refused_{false};
   std::atomic<std::chrono::steady_clock::rep> last_frame_{0};
