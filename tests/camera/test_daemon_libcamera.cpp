@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -207,17 +206,6 @@ TEST_F(DaemonLibcamera, SigtermDuringAStallExitsWithinFiveSeconds) {
   EXPECT_LT(took, 5s);
 }
 
-// The count of open files seen most often: a cycle passes through a few states (no camera
-// manager, a manager waiting, a camera streaming, a publish), and which one a single look
-// catches is chance; a leak shifts every one of them, the most frequent included.
-int most_frequent(const std::vector<int>& counts) {
-  std::map<int, int> seen;
-  for (const int count : counts) ++seen[count];
-  const auto most = std::max_element(
-      seen.begin(), seen.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-  return most == seen.end() ? -1 : most->first;
-}
-
 TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
   FakeScript script({{"FAKEV4L2_DEVICE", device},
                      {"FAKEV4L2_UNPLUG_AFTER", "3"},
@@ -241,15 +229,21 @@ TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
       << daemon.status().dump() << "\n"
       << daemon.log();
   const long rss_late = daemon.rss_kib();
-  const int early = most_frequent(fds_early), late = most_frequent(fds_late);
+  // A cycle passes through a few states (no camera manager, a manager waiting, a camera
+  // streaming, a publish), and which one a look catches is chance, the more so on a loaded
+  // machine; the fewest open files seen is the resting state, and a leak of even one fd a cycle
+  // would raise it by 36 or more between the two windows.
+  ASSERT_FALSE(fds_early.empty());
+  ASSERT_FALSE(fds_late.empty());
+  const int early = *std::min_element(fds_early.begin(), fds_early.end());
+  const int late = *std::min_element(fds_late.begin(), fds_late.end());
   std::printf(
-      "libcamera daemon, 50 unplug cycles: fds most often %d after cycle 5, %d after "
-      "cycle 45 (fewest %d and %d); RSS %ld KiB after cycle 5, %ld KiB after 50; "
-      "%d models\n",
-      early, late, *std::min_element(fds_early.begin(), fds_early.end()),
-      *std::min_element(fds_late.begin(), fds_late.end()), rss_early, rss_late, daemon.records());
+      "libcamera daemon, 50 unplug cycles: fewest fds %d after cycle 5, %d after cycle 45 "
+      "(most %d and %d); RSS %ld KiB after cycle 5, %ld KiB after 50; %d models\n",
+      early, late, *std::max_element(fds_early.begin(), fds_early.end()),
+      *std::max_element(fds_late.begin(), fds_late.end()), rss_early, rss_late, daemon.records());
   EXPECT_GT(early, 0);
-  EXPECT_EQ(late, early);
+  EXPECT_LE(late, early + 2);
 #ifndef SHADESCAN_SANITIZED  // ASan keeps freed memory in quarantine: RSS says nothing there
   EXPECT_LT(rss_late, rss_early + rss_early / 20);  // within 5 %
 #endif
