@@ -219,6 +219,7 @@ void LibcameraSession::on_request_completed(libcamera::Request* request) {
       frame.bytes.insert(frame.bytes.end(), bytes.begin(), bytes.end());
     }
     last_frame_ = std::chrono::steady_clock::now().time_since_epoch().count();
+    delivered_ = true;
     failed_in_a_row_ = 0;
     on_frame_(std::move(frame));
   } else {

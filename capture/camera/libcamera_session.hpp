@@ -52,6 +52,8 @@ class LibcameraSession {
     return std::chrono::steady_clock::time_point{
         std::chrono::steady_clock::duration{last_frame_.load()}};
   }
+  // Whether a frame has come since the start: until then the camera may still be settling.
+  bool has_delivered() const { return delivered_; }
   // Requests completed in a row without a frame (buffer errors): a camera that runs but fails.
   unsigned failed_in_a_row() const { return failed_in_a_row_; }
   // True once libcamera cancelled a buffer while streaming: the requeue of a completed request
@@ -79,6 +81,7 @@ class LibcameraSession {
   std::atomic<bool> closing_{false};  // from here on a cancelled buffer is the teardown's
   std::atomic<bool> buffer_refused_{false};
   std::atomic<std::chrono::steady_clock::rep> last_frame_{0};
+  std::atomic<bool> delivered_{false};
   std::atomic<unsigned> failed_in_a_row_{0};
   // The probe: one request kept out of the stream, and whether libcamera cancelled its buffer.
   std::atomic<libcamera::Request*> probe_{nullptr};

@@ -4,7 +4,8 @@
 //
 // A loss is Camera::disconnected (a hotplug event, with udev); a buffer libcamera cancelled while
 // streaming (the requeue's QBUF failed, as it does right after an unplug); or the watchdog: no
-// frame for kStallLimit, or kFailedRun requests in a row without one. The last two work without
+// frame for kStallLimit (kFirstFrameLimit before a start's first), or kFailedRun requests in a
+// row without one. The last two work without
 // hotplug events (libcamera's sysfs enumeration has none), the watchdog also for a camera that
 // stops sending while still plugged in. After a loss the session AND the camera manager end: a
 // manager that got no event still holds the dead camera (its video node opened once, at
@@ -43,8 +44,11 @@ constexpr std::chrono::milliseconds kWatch{100};
 // kFirstRestart after a loss, then after twice as long each time, up to kRestart.
 constexpr std::chrono::milliseconds kFirstRestart{100};
 constexpr std::chrono::milliseconds kRestart{1000};
-// No frame for this long is a lost camera (a UVC camera at its slowest sends 5 fps).
+// No frame for this long is a lost camera (a UVC camera at its slowest sends 5 fps); before the
+// first frame of a start, kFirstFrameLimit: some cameras settle their exposure for over a
+// second first, and a 1 s limit would restart them for good.
 constexpr std::chrono::milliseconds kStallLimit{1000};
+constexpr std::chrono::milliseconds kFirstFrameLimit{5000};
 // Completed requests in a row without a frame (buffer errors) that count as a lost camera.
 constexpr unsigned kFailedRun = 8;
 
@@ -102,7 +106,7 @@ class LibcameraSource final : public Source {
     if (session.disconnected()) return "camera " + id + " disconnected";
     if (session.buffer_refused()) return "camera " + id + " refused a buffer (device lost)";
     const auto quiet = std::chrono::steady_clock::now() - session.last_frame();
-    if (quiet > kStallLimit) {
+    if (quiet > (session.has_delivered() ? kStallLimit : kFirstFrameLimit)) {
       return "camera " + id + ": no frame for " +
              std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(quiet).count()) +
              " ms";

@@ -193,6 +193,20 @@ TEST_F(DaemonLibcamera, FailedOpensAreRetried) {
   EXPECT_EQ(daemon.terminate().first, 0);
 }
 
+// A camera that settles its exposure for over a second before its first frame is not lost: the
+// watchdog's 1 s applies between frames; before the first, 5 s. With 1 s throughout, every start
+// was ended before its first frame, for good.
+TEST_F(DaemonLibcamera, ALateFirstFrameIsNotALostCamera) {
+  FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_FIRST_FRAME_MS", "2500"}});
+  Daemon daemon(work, kSource);
+  ASSERT_TRUE(eventually([&] { return daemon.records() >= 3; }, 20s))
+      << daemon.status().dump() << "\n"
+      << daemon.log();
+  EXPECT_EQ(daemon.counter("reconnects"), 0u) << daemon.status().dump();
+  EXPECT_EQ(daemon.text("source_state"), "streaming");
+  EXPECT_EQ(daemon.terminate().first, 0);
+}
+
 TEST_F(DaemonLibcamera, SigtermDuringAStallExitsWithinFiveSeconds) {
   FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_STALL_AFTER", "3"}});
   Daemon daemon(work, kSource);

@@ -87,6 +87,7 @@ FakeConfig read_fake_config() {
   config.replug_after_ms = env_number<std::int64_t>("FAKEV4L2_REPLUG_AFTER_MS");
   config.stall_after = env_number<std::uint64_t>("FAKEV4L2_STALL_AFTER");
   config.error_after = env_number<std::uint64_t>("FAKEV4L2_ERROR_AFTER");
+  config.first_frame_ms = env_number<std::uint64_t>("FAKEV4L2_FIRST_FRAME_MS");
   config.short_frames = env_flag("FAKEV4L2_SHORT_FRAMES");
   config.corrupt_mjpeg = env_flag("FAKEV4L2_CORRUPT_MJPEG");
   config.keep_dht = env_flag("FAKEV4L2_MJPEG_KEEP_DHT");

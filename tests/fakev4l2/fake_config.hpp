@@ -17,6 +17,7 @@ struct FakeConfig {
   std::optional<std::int64_t> replug_after_ms;  // FAKEV4L2_REPLUG_AFTER_MS
   std::optional<std::uint64_t> stall_after;     // FAKEV4L2_STALL_AFTER frames (per open)
   std::optional<std::uint64_t> error_after;     // FAKEV4L2_ERROR_AFTER frames (per open)
+  std::optional<std::uint64_t> first_frame_ms;  // FAKEV4L2_FIRST_FRAME_MS (per stream)
   bool short_frames = false;                    // FAKEV4L2_SHORT_FRAMES
   bool corrupt_mjpeg = false;                   // FAKEV4L2_CORRUPT_MJPEG
   bool keep_dht = false;                        // FAKEV4L2_MJPEG_KEEP_DHT

@@ -606,6 +606,8 @@ void FakeDevice::streamoff_locked() {
 void FakeDevice::produce() {
   std::unique_lock lock(mutex_);
   auto next = std::chrono::steady_clock::now();
+  // A camera settling its exposure sends its first frame late.
+  if (config_.first_frame_ms) next += std::chrono::milliseconds(*config_.first_frame_ms);
   while (!stop_) {
     next += std::chrono::microseconds(1'000'000 / fps_);
     changed_.wait_until(lock, next, [&] { return stop_; });

@@ -30,6 +30,8 @@
 //                                     count restarts, so N/T script repeated unplug cycles)
 //   FAKEV4L2_STALL_AFTER=N            each open delivers N frames, then no more (poll times
 //                                     out) until the device is closed and opened again
+//   FAKEV4L2_FIRST_FRAME_MS=T         each stream's first frame comes T ms late (a camera
+//                                     settling its exposure)
 //   FAKEV4L2_ERROR_AFTER=N            each open delivers N good frames, then every frame has
 //                                     V4L2_BUF_FLAG_ERROR (as uvcvideo marks a frame whose USB
 //                                     transfer failed) until the device is opened again
