@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon_fixture.hpp"
 #include "daemon_process.hpp"
 #include "fake_camera.hpp"
 
@@ -47,21 +48,7 @@ long long longest_gap_ms(const fs::path& out) {
   return longest / 1000;
 }
 
-class DaemonLibcamera : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!fs::exists(daemon_binary())) GTEST_SKIP() << "shadescand not built: " << daemon_binary();
-    if (!test::fake_preloaded()) GTEST_SKIP() << "libfakev4l2.so is not preloaded";
-    device = test::device_for_test();
-    work = fs::temp_directory_path() /
-           ("shadescan-daemon-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  }
-  void TearDown() override { fs::remove_all(work); }
-
-  std::string device;
-  fs::path work;
-};
+using DaemonLibcamera = test::DaemonUnderFake;
 
 TEST_F(DaemonLibcamera, PublishesModelsFromTheFakeCamera) {
   FakeScript script({{"FAKEV4L2_DEVICE", device}});

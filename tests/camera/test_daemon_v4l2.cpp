@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon_fixture.hpp"
 #include "daemon_process.hpp"
 #include "fake_camera.hpp"
 
@@ -18,24 +19,11 @@ using test::daemon_binary;
 using test::eventually;
 using test::FakeScript;
 
-class DaemonV4l2 : public ::testing::Test {
+class DaemonV4l2 : public test::DaemonUnderFake {
  protected:
-  void SetUp() override {
-    if (!fs::exists(daemon_binary())) GTEST_SKIP() << "shadescand not built: " << daemon_binary();
-    if (!test::fake_preloaded()) GTEST_SKIP() << "libfakev4l2.so is not preloaded";
-    device = test::device_for_test();
-    work = fs::temp_directory_path() /
-           ("shadescan-daemon-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  }
-  void TearDown() override { fs::remove_all(work); }
-
   std::string v4l2_source(const std::string& extra) const {
     return "kind = \"v4l2\"\ndevice = \"" + device + "\"\nwidth = 320\nheight = 240\n" + extra;
   }
-
-  std::string device;
-  fs::path work;
 };
 
 TEST_F(DaemonV4l2, YuyvModelsArePublishedAtTheCameraRate) {
