@@ -232,8 +232,9 @@ TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
   const long rss_late = daemon.rss_kib();
   // A cycle passes through a few states (no camera manager, a manager waiting, a camera
   // streaming, a publish), and which one a look catches is chance, the more so on a loaded
-  // machine; the fewest open files seen is the resting state, and a leak of even one fd a cycle
-  // would raise it by 36 or more between the two windows.
+  // machine. The fewest open files seen is near the resting state (8 to 11 were seen: between a
+  // camera manager's end and the next one's start, it has fewer), and a leak of even one fd a
+  // cycle would raise it by 36 or more between the two windows.
   ASSERT_FALSE(fds_early.empty());
   ASSERT_FALSE(fds_late.empty());
   const int early = *std::min_element(fds_early.begin(), fds_early.end());
@@ -244,7 +245,7 @@ TEST_F(DaemonLibcamera, FiftyUnplugCyclesLeaveFdsAndMemoryFlat) {
       early, late, *std::max_element(fds_early.begin(), fds_early.end()),
       *std::max_element(fds_late.begin(), fds_late.end()), rss_early, rss_late, daemon.records());
   EXPECT_GT(early, 0);
-  EXPECT_LE(late, early + 2);
+  EXPECT_LE(late, early + 8);
 #ifndef SHADESCAN_SANITIZED  // ASan keeps freed memory in quarantine: RSS says nothing there
   EXPECT_LT(rss_late, rss_early + rss_early / 20);  // within 5 %
 #endif

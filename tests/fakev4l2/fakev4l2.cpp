@@ -813,10 +813,17 @@ ssize_t read(int fd, void* buffer, std::size_t count) {
   return real::read(fd, buffer, count);
 }
 
-int poll(pollfd* fds, nfds_t count, int timeout) {
-  bool any_error = false;
-  for (nfds_t i = 0; i < count; ++i) any_error |= fake_error_events(fds[i].fd) != 0;
-  const int rc = real::poll(fds, count, any_error ? 0 : timeout);
+namespace {
+
+// poll and ppoll alike: an unplugged fake device answers at once, with its error events added
+// to what the kernel said of the real fds.
+bool any_fake_error(const pollfd* fds, nfds_t count) {
+  for (nfds_t i = 0; i < count; ++i)
+    if (fake_error_events(fds[i].fd) != 0) return true;
+  return false;
+}
+
+int with_fake_errors(pollfd* fds, nfds_t count, int rc) {
   if (rc < 0) return rc;
   int ready = 0;
   for (nfds_t i = 0; i < count; ++i) {
@@ -826,19 +833,17 @@ int poll(pollfd* fds, nfds_t count, int timeout) {
   return ready;
 }
 
+}  // namespace
+
+int poll(pollfd* fds, nfds_t count, int timeout) {
+  const bool now = any_fake_error(fds, count);
+  return with_fake_errors(fds, count, real::poll(fds, count, now ? 0 : timeout));
+}
+
 int ppoll(pollfd* fds, nfds_t count, const timespec* timeout, const sigset_t* mask) {
-  const auto& fn = next_ppoll;
-  bool any_error = false;
-  for (nfds_t i = 0; i < count; ++i) any_error |= fake_error_events(fds[i].fd) != 0;
   const timespec zero{0, 0};
-  const int rc = fn(fds, count, any_error ? &zero : timeout, mask);
-  if (rc < 0) return rc;
-  int ready = 0;
-  for (nfds_t i = 0; i < count; ++i) {
-    if (const short errors = fake_error_events(fds[i].fd)) fds[i].revents |= errors;
-    if (fds[i].revents != 0) ++ready;
-  }
-  return ready;
+  const bool now = any_fake_error(fds, count);
+  return with_fake_errors(fds, count, next_ppoll(fds, count, now ? &zero : timeout, mask));
 }
 
 int select(int nfds, fd_set* readfds, fd_set* writefds, fd_set* exceptfds, timeval* timeout) {
