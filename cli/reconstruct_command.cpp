@@ -1,6 +1,7 @@
 // shadescan reconstruct IMAGE -o OUT.{om,ply,obj,stl,glb} [--mode M] [--mask MASK] [--set K=V]...
 // [--json]
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -11,9 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <system_error>
+#include <vector>
 
 #include "base/error.hpp"
 #include "base/files.hpp"
+#include "base/frame_memory.hpp"
 #include "commands.hpp"
 #include "io/image_decode.hpp"
 #include "io/model_files.hpp"
@@ -113,7 +116,15 @@ void run(const ReconstructArgs& args) {
   cv::setNumThreads(1);
   const Params params = params_from(args);
   format_of(args.output);  // refuse an unknown extension before the work
-  const cv::Mat image = load_image(args.image, params.max_pixels);
+  const std::vector<unsigned char> bytes = read_image_file(args.image, params.max_pixels);
+  // The pipeline's buffers of one frame (images, gradients, masks, the mesh): up to ~64 bytes a
+  // pixel in color-sfs. Measured on a cold 640x480 JPEG, `paper`: 58 -> 42 ms, whole process.
+  const ImageHeader header = read_image_header(bytes);
+  reserve_frame_memory(
+      std::min<std::size_t>(std::size_t{64} * static_cast<std::size_t>(header.width) *
+                                static_cast<std::size_t>(header.height),
+                            std::size_t{512} << 20));
+  const cv::Mat image = decode_image(bytes, params.max_pixels);
   const cv::Mat mask = args.mask.empty() ? cv::Mat() : load_mask(args.mask, params.max_pixels);
   // A picture of the empty backdrop that cannot be read is a usage error, as a bad --set value.
   cv::Mat background;

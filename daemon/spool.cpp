@@ -134,16 +134,16 @@ StagedPublish Spool::stage(const FrameResult& result, const std::vector<std::str
     if (result.model) {
       for (const std::string& format : formats) {
         if (format == preview_format) {
-          // Fsynced as write_model does, so that a published preview is whole after a power loss.
           const fs::path preview = staged.dir_ / (result.id + ".png");
           const std::string png =
               encode_png(render::render_model(*result.model, render::View::iso, preview_size),
                          PngEffort::fast);
-          write_file(preview, std::string_view(png), /*durable=*/true);
+          write_file(preview, std::string_view(png), /*durable=*/false);
           staged.files_.push_back(preview);
           continue;
         }
-        for (fs::path& f : write_model(*result.model, staged.dir_, result.id, format, texture))
+        for (fs::path& f : write_model(*result.model, staged.dir_, result.id, format, texture,
+                                       /*durable=*/false))
           staged.files_.push_back(std::move(f));
       }
     }
@@ -151,10 +151,9 @@ StagedPublish Spool::stage(const FrameResult& result, const std::vector<std::str
     nlohmann::json files = nlohmann::json::array();
     for (const fs::path& f : staged.files_) files.push_back(f.filename().string());
     record["files"] = files;
-    // write_model fsynced the model files; the record is written and fsynced the same way.
     const fs::path record_file = staged.dir_ / (result.id + ".json");
     const std::string text = json_text(record);
-    write_file(record_file, std::string_view(text), /*durable=*/true);
+    write_file(record_file, std::string_view(text), /*durable=*/false);
     staged.files_.push_back(record_file);
   } catch (const Error&) {
     throw;  // staged's destructor removes the folder
@@ -200,6 +199,12 @@ void Spool::commit(StagedPublish staged) {
       if (const int err = fsync_directory(out()); err != 0)
         throw Error(ErrorKind::io, "cannot fsync " + out().string() + ": " + errno_text(err));
     };
+    // Staging leaves the files to the page cache and the fsyncs to this thread: a worker waiting
+    // on the disk would leave its core idle (measured: an eighth of a worker's time in fsync).
+    for (const fs::path& f : staged.files_) {
+      if (const int err = fsync_file(f); err != 0)
+        throw Error(ErrorKind::io, "cannot fsync " + f.string() + ": " + errno_text(err));
+    }
     for (std::size_t i = 0; i + 1 < staged.files_.size(); ++i) {
       move_in(staged.files_[i]);
       names.push_back(staged.files_[i].filename().string());

@@ -66,8 +66,10 @@ class Spool {
   StagedPublish stage(const FrameResult& result, const std::vector<std::string>& formats,
                       const cv::Mat& texture,
                       cv::Size preview_size = OutputConfig{}.preview_size) const;
-  // Moves a staged publish into out/<id>.*, the record last. Publishing an ID again replaces it.
-  // Throws Error(io) on any failure, leaving no file of this ID in out/.
+  // Fsyncs the staged files (staging does not, so that a worker never waits on the disk), then
+  // moves them into out/<id>.*, the record last. Publishing an ID again replaces it. Throws
+  // Error(io) on any failure, a full disk's ENOSPC at fsync included, leaving no file of this ID
+  // in out/.
   void commit(StagedPublish staged);
   // stage, then commit.
   void publish(const FrameResult& result, const std::vector<std::string>& formats,

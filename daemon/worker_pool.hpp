@@ -53,7 +53,9 @@ class WorkerPool {
   int workers() const { return static_cast<int>(threads_.size()); }
   // Jobs submitted and not yet returned by next_finished.
   int in_flight() const;
-  bool has_room() const { return in_flight() < workers(); }
+  // Room for another job with at most `per_worker` jobs submitted per worker: more than one keeps
+  // a worker from waiting while the daemon's thread publishes (fsyncs) the frame before.
+  bool has_room(int per_worker) const { return in_flight() < per_worker * workers(); }
 
   void submit(Job job);
   // A finished job, waiting at most `timeout`.
