@@ -19,6 +19,7 @@ const std::vector<std::pair<std::string, SceneFunction>>& registry() {
       {"patches", &patches},
       {"concave", &concave},
       {"two-objects", &two_objects},
+      {"two-colour-dome", &two_colour_dome},
   };
   return scenes;
 }

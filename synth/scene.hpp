@@ -79,8 +79,13 @@ Scene concave(const SceneOptions& options = {});
 // blue half-ellipsoid (semi-axes 0.15 u x 0.3 u, height 0.15 u) on the right.
 Scene two_objects(const SceneOptions& options = {});
 
+// A spherical cap (base radius 0.45 u, height 0.2 u: it meets the backdrop at a slant, not at a
+// rim) painted teal (V 0.55) on one side of a diagonal and orange (V 0.95) on the other.
+Scene two_colour_dome(const SceneOptions& options = {});
+
 // Names accepted by make_scene, in a stable order:
-// "sphere-plate", "lettered-dome", "vase", "patches", "concave", "two-objects".
+// "sphere-plate", "lettered-dome", "vase", "patches", "concave", "two-objects",
+// "two-colour-dome".
 const std::vector<std::string>& scene_names();
 
 // Renders the scene of that name. Every scene function throws Error(usage) for an unknown name, a

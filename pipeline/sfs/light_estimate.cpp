@@ -12,7 +12,17 @@ namespace {
 struct RimSample {
   double nx = 0, ny = 0;  // the outline's outward normal
   double s = 0;
+  double rise = 0;  // S 4 px in less S at the outline: k of S = S0 + k sqrt(d)
 };
+
+// At an occluding rim S rises like (1 - ambient) L_z sqrt(2 d / R), R the surface's radius of
+// curvature there, which is at most about the object's half-width. An outline that is no rim (a
+// low dome meeting the backdrop at a slant, lit alike all round) fits the rim's law as well, as
+// ambient light, but its S rises far more slowly: read as a rim, its R comes out many times the
+// object's size. Such an outline says nothing of the lamp. Measured, R over the largest distance
+// inside: 0.3-1.7 on the rims of every clean scene, up to 2.4 on the kiosk captures but for three
+// of 90 (3.9, 4.6, 16); 4.8 on the clean two-colour dome, whose base meets the backdrop at 48 deg.
+constexpr double kLargestRimRadius = 4;
 
 struct Fit {
   double tilt = 0, azimuth = 0;  // radians
@@ -98,7 +108,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask,
       // A cliff: lit like a face up to its edge, where a rim would be darker than inside.
       ++border;
       if (s4 - s1 < kCliffRise && s1 > kCliffShading) continue;
-      rim.push_back({nx, ny, std::clamp(2 * s1 - s4, 0.0, 1.0)});
+      rim.push_back({nx, ny, std::clamp(2 * s1 - s4, 0.0, 1.0), s4 - s1});
     }
   }
   LightEstimate out;
@@ -131,6 +141,16 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask,
     rim = std::move(kept);
   }
   fit = search_all(rim);
+  {
+    std::vector<double> rises;
+    for (const RimSample& r : rim) rises.push_back(r.rise);
+    std::nth_element(rises.begin(), rises.begin() + rises.size() / 2, rises.end());
+    const double k = rises[rises.size() / 2];
+    double deepest = 0;
+    cv::minMaxLoc(inside_by, nullptr, &deepest, nullptr, nullptr, mask);
+    const double lit = (1 - fit.ambient) * std::cos(fit.tilt);
+    if (k <= 0 || 2 * (lit / k) * (lit / k) > kLargestRimRadius * deepest) return out;
+  }
   out.direction = {std::sin(fit.tilt) * std::cos(fit.azimuth),
                    std::sin(fit.tilt) * std::sin(fit.azimuth), std::cos(fit.tilt)};
   out.ambient = fit.ambient;

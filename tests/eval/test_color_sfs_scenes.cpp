@@ -65,5 +65,26 @@ TEST(ColorSfs, TheVaseComesOutAsHalfCirclesInPx) {
   EXPECT_NEAR(peak, truth, 0.1 * truth);
 }
 
+TEST(ColorSfs, ALowTwoColourDomeIsNotReadAsARimUnderAmbientLight) {
+  // Its outline meets the backdrop at a slant: S is ~0.67 all round, which the rim's law fits as
+  // well, as ambient light with the lamp at the camera. Taken for that (as it once was), the
+  // ambient correction darkened the outline into a rim on part of it, the dome was seeded on one
+  // side only and came out 3.5x too high and lopsided. Its S rises too slowly inwards for a rim of
+  // the dome's size: no estimate, the outline seeded all round.
+  const auto scene = synth::two_colour_dome();
+  Params p;
+  p.sfs_prior = "none";  // the shading's own depth, not the silhouette's
+  const ShadingDepth sfs = color_sfs(scene.image, scene.mask, p);
+  EXPECT_EQ(sfs.light.samples, 0);
+  double peak = 0, truth = 0;
+  cv::minMaxLoc(sfs.depth, nullptr, &peak);
+  cv::minMaxLoc(scene.depth, nullptr, &truth);
+  EXPECT_NEAR(peak, truth, 0.1 * truth);
+  // Level: the two halves' depth at the same distance from the centre agrees.
+  const int cy = sfs.depth.rows / 2, cx = sfs.depth.cols / 2, r = sfs.depth.cols / 6;
+  const double left = sfs.depth.at<float>(cy, cx - r), right = sfs.depth.at<float>(cy, cx + r);
+  EXPECT_NEAR(left, right, 0.05 * truth) << left << " against " << right;
+}
+
 }  // namespace
 }  // namespace shadescan

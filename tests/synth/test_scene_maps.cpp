@@ -138,9 +138,10 @@ INSTANTIATE_TEST_SUITE_P(Synth, EveryScene, ::testing::ValuesIn(scene_names()),
                            return name;
                          });
 
-TEST(SceneRegistry, ListsTheScenesOfIssues2And5) {
-  const std::vector<std::string> expected{"sphere-plate", "lettered-dome", "vase",
-                                          "patches",      "concave",       "two-objects"};
+TEST(SceneRegistry, ListsTheScenesOfIssues2And5And9) {
+  const std::vector<std::string> expected{"sphere-plate",   "lettered-dome", "vase",
+                                          "patches",        "concave",       "two-objects",
+                                          "two-colour-dome"};
   EXPECT_EQ(scene_names(), expected);
 }
 

@@ -74,7 +74,8 @@ TEST_F(SynthCli, DefaultSizeIs640x480AndOffsetMovesTheObject) {
 TEST_F(SynthCli, ListsScenes) {
   const test::CommandResult run = run_cli({"synth", "--list"});
   EXPECT_EQ(run.exit_code, 0);
-  EXPECT_EQ(run.out, "sphere-plate\nlettered-dome\nvase\npatches\nconcave\ntwo-objects\n");
+  EXPECT_EQ(run.out,
+            "sphere-plate\nlettered-dome\nvase\npatches\nconcave\ntwo-objects\ntwo-colour-dome\n");
   EXPECT_EQ(run_cli({"synth", "--help"}).exit_code, 0);
 }
 
