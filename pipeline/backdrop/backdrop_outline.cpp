@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace shadescan {
 namespace {
@@ -19,6 +20,29 @@ constexpr float darkest_shadow = 0.12f;
 constexpr float uncertain_below = 0.9f;
 // A single pixel's chromaticity spreads about this much more than the 3x3 mean's.
 constexpr float edge_spread = 2.0f;
+// Of the darker pixels in a hole, the median share of the backdrop's brightness at least this:
+// a face's shading (a patch of the backdrop's colour painted on the object, S = cos of a slope
+// under ~50 deg). Darker is a shadow: the backdrop seen through the hole, in the object's own
+// shadow (a lamp beside an animal darkens the paper between its legs to the ambient share,
+// 0.2-0.4 of the lit paper).
+constexpr float shaded_face = 0.6f;
+
+// The median of `ratio` (the pixel's brightness over the backdrop's there) over `pixels`.
+float median_ratio(const cv::Mat& bgr, const cv::Mat& brightness, const cv::Mat& pixels) {
+  std::vector<float> ratio;
+  for (int row = 0; row < pixels.rows; ++row) {
+    const auto* in = pixels.ptr<unsigned char>(row);
+    const auto* p = bgr.ptr<cv::Vec3b>(row);
+    const auto* e = brightness.ptr<float>(row);
+    for (int col = 0; col < pixels.cols; ++col) {
+      if (in[col] != 0 && e[col] > 0)
+        ratio.push_back((float(p[col][0]) + p[col][1] + p[col][2]) / (3 * e[col]));
+    }
+  }
+  if (ratio.empty()) return 0;
+  std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+  return ratio[ratio.size() / 2];
+}
 
 }  // namespace
 
@@ -78,8 +102,9 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
   const double frame = static_cast<double>(bgr.total());
   const double min_area = std::max(16.0, params.min_object_area * frame);
   // Holes: a small one is filled (a highlight, a speck of the paper's colour), and so is one
-  // mostly darker than the backdrop: a patch of the backdrop's colour painted on the object,
-  // shaded by its slope. A hole the object has (a handle's) shows the lit backdrop and is kept.
+  // mostly darker than the backdrop as a face is by its slope: a patch of the backdrop's colour
+  // painted on the object. A hole the object has (a handle's, between legs) shows the backdrop,
+  // lit or in the object's shadow, and is kept.
   {
     std::vector<std::vector<cv::Point>> contours;
     std::vector<cv::Vec4i> hierarchy;
@@ -92,8 +117,11 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
                        cv::noArray(), 0, -box.tl());
       hole &= ~mask(box);  // the backdrop pixels inside it
       const int area = cv::countNonZero(hole);
-      const int darker = cv::countNonZero(hole & (pixels(box) == 128));
-      if (area < 0.1 * min_area || 2 * darker > area) mask(box) |= hole;
+      const cv::Mat dim = hole & (pixels(box) == 128);
+      const int darker = cv::countNonZero(dim);
+      const bool painted =
+          2 * darker > area && median_ratio(bgr(box), backdrop.brightness(box), dim) >= shaded_face;
+      if (area < 0.1 * min_area || painted) mask(box) |= hole;
     }
   }
   // The 3x3 mean (and a JPEG's half-resolution colour) carries an object's colour a pixel out

@@ -113,6 +113,27 @@ TEST(BackdropOutline, WhiteBlackHoledAndEdgeObjectsAreKept) {
   EXPECT_EQ(holes, 1u);
 }
 
+// A red ring on grey paper, its hole of the paper's colour at `share` of the paper's brightness.
+cv::Mat ring_with_darker_hole(double share) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar::all(190));
+  cv::circle(img, {320, 240}, 70, cv::Scalar::all(190 * share), cv::FILLED);
+  cv::circle(img, {320, 240}, 100, cv::Scalar(40, 40, 200), 60);
+  return img;
+}
+
+TEST(BackdropOutline, AHoleInTheObjectsShadowIsKeptAPaintedPatchFilled) {
+  // 0.3 of the paper: the paper between an animal's legs in its own shadow (the ambient share).
+  const cv::Mat shadowed = ring_with_darker_hole(0.3);
+  EXPECT_EQ(backdrop_mask(shadowed, backdrop_from_border(shadowed), backdrop_params())
+                .at<unsigned char>(240, 320),
+            0);
+  // 0.8: a patch of the paper's colour painted on the object, shaded by its slope.
+  const cv::Mat painted = ring_with_darker_hole(0.8);
+  EXPECT_EQ(backdrop_mask(painted, backdrop_from_border(painted), backdrop_params())
+                .at<unsigned char>(240, 320),
+            255);
+}
+
 TEST(BackdropOutline, AReferenceFrameOfTheEmptyBackdropServesAsTheBorderDoes) {
   synth::KioskCapture k;
   k.lamp_tilt_deg = 20;
