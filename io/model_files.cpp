@@ -291,9 +291,10 @@ Model requested_model() {
 }
 
 // The first megabyte of a file: a .ply header, comments and all, longer than that is refused.
-std::string file_head(const fs::path& path) {
+std::string file_head(const fs::path& path, std::uintmax_t file_bytes) {
   std::ifstream in(path, std::ios::binary);
-  std::string head(std::size_t{1} << 20, '\0');
+  // No more than the file holds: not a megabyte zeroed for every small .ply.
+  std::string head(static_cast<std::size_t>(std::min<std::uintmax_t>(file_bytes, 1u << 20)), '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
   return head;
@@ -332,7 +333,8 @@ Model read_model(const fs::path& path) {
 
   if (ext == "ply") {
     try {
-      check_ply_header(file_head(path), fs::file_size(path, ec));
+      const std::uintmax_t bytes = fs::file_size(path, ec);
+      check_ply_header(file_head(path, ec ? std::uintmax_t{1} << 20 : bytes), bytes);
     } catch (const Error& e) {
       refuse(e.what());
     }
