@@ -48,6 +48,9 @@ constexpr std::size_t frame = std::size_t{32} << 20;
 // 32 MB are 8,192 pages of 4 KB: with the reservation in huge pages, a few dozen faults. The
 // kernel may lack huge pages at the moment (fragmented memory), so the bound is loose: a tenth.
 TEST(FrameMemory, AReservedHeapIsFaultedInWithFarFewerFaultsThanPages) {
+#ifdef SHADESCAN_SANITIZED
+  GTEST_SKIP() << "a sanitizer's allocator replaces glibc's heap, which this is about";
+#endif
   const std::string mode = huge_page_mode();
   if (mode != "madvise" && mode != "always") GTEST_SKIP() << "no transparent huge pages here";
   GTEST_FLAG_SET(death_test_style, "threadsafe");
@@ -66,6 +69,9 @@ TEST(FrameMemory, AReservedHeapIsFaultedInWithFarFewerFaultsThanPages) {
 // Without the reservation the same touch costs a fault a page: what the test above would see if
 // reserve_frame_memory did nothing.
 TEST(FrameMemory, WithoutTheReservationEveryPageIsAFault) {
+#ifdef SHADESCAN_SANITIZED
+  GTEST_SKIP() << "a sanitizer's allocator replaces glibc's heap, which this is about";
+#endif
   if (huge_page_mode() == "always") GTEST_SKIP() << "every region gets huge pages here";
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
