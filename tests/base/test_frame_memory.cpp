@@ -28,13 +28,15 @@ std::string huge_page_mode() {
   return open == std::string::npos || close < open ? "" : modes.substr(open + 1, close - open - 1);
 }
 
+// Runs in a death test's child: a failure ends it with a status the parent reports.
 long faults_touching(std::size_t bytes) {
   const long before = minor_faults();
   auto* p = static_cast<unsigned char*>(std::malloc(bytes));
-  EXPECT_NE(p, nullptr);
+  if (p == nullptr) std::_Exit(2);
   std::memset(p, 1, bytes);
-  const int sum = p[0] + p[bytes / 2] + p[bytes - 1];
-  EXPECT_EQ(sum, 3);
+  // The pages must really be written: without this the compiler may drop the block altogether.
+  asm volatile("" : : "r"(p) : "memory");
+  if (p[0] + p[bytes / 2] + p[bytes - 1] != 3) std::_Exit(3);
   std::free(p);
   return minor_faults() - before;
 }
@@ -45,8 +47,9 @@ long faults_touching(std::size_t bytes) {
 // execs the test binary again): a reservation, once made, stays with the process.
 constexpr std::size_t frame = std::size_t{32} << 20;
 
-// 32 MB are 8,192 pages of 4 KB: with the reservation in huge pages, a few dozen faults. The
-// kernel may lack huge pages at the moment (fragmented memory), so the bound is loose: a tenth.
+// 32 MB are 8,192 pages of 4 KB. With the reservation in huge pages: 16 faults for the 2 MB pages
+// and up to 511 for the block's start before its first 2 MB boundary (measured: 281). The bound
+// is a tenth of the pages.
 TEST(FrameMemory, AReservedHeapIsFaultedInWithFarFewerFaultsThanPages) {
 #ifdef SHADESCAN_SANITIZED
   GTEST_SKIP() << "a sanitizer's allocator replaces glibc's heap, which this is about";
