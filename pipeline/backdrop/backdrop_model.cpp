@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "base/order_statistics.hpp"
+
 namespace shadescan {
 namespace {
 
@@ -67,13 +69,6 @@ std::vector<Sample> border_samples(const cv::Mat& bgr, bool smooth) {
   return out;
 }
 
-float median(std::vector<float> v) {
-  if (v.empty()) return 0;
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 float percentile(std::vector<float> v, double q) {
   if (v.empty()) return 0;
   auto at = v.begin() + static_cast<std::ptrdiff_t>(q * (v.size() - 1));
@@ -119,7 +114,7 @@ BackdropModel backdrop_from_border(const cv::Mat& bgr) {
       bins[i].x /= bins[i].count;
       bins[i].y /= bins[i].count;
       bins[i].brightness = percentile(value[i], 0.75);
-      bins[i].chroma = {median(cb[i]), median(cg[i])};
+      bins[i].chroma = {median_in_place(cb[i]), median_in_place(cg[i])};
     }
   }
   std::vector<float> all_values;
@@ -150,14 +145,14 @@ BackdropModel backdrop_from_border(const cv::Mat& bgr) {
       break;
     }
     std::copy(keep.begin(), keep.end(), fitted_on.begin());
-    m.chroma = {median(b), median(g)};
+    m.chroma = {median_in_place(b), median_in_place(g)};
     cv::Mat solution;
     cv::solve(cv::Mat(ata), cv::Mat(atb), solution, cv::DECOMP_SVD);
     for (int k = 0; k < 6; ++k) coef[k] = solution.at<double>(k);
     std::vector<float> off;
     for (std::size_t i = 0; i < bins.size(); ++i)
       if (keep[i]) off.push_back(float(cv::norm(bins[i].chroma - m.chroma)));
-    const float chroma_limit = std::max(0.01f, 4 * 1.4826f * median(off));
+    const float chroma_limit = std::max(0.01f, 4 * 1.4826f * median_in_place(off));
     for (std::size_t i = 0; i < bins.size(); ++i) {
       if (bins[i].count == 0) continue;
       const double fit = std::max(1.0, coef.dot(terms(bins[i].x, bins[i].y)));
@@ -173,8 +168,8 @@ BackdropModel backdrop_from_border(const cv::Mat& bgr) {
     residual.push_back(std::abs(s.brightness - float(coef.dot(terms(s.x, s.y)))));
     chroma_off.push_back(float(cv::norm(s.chroma - m.chroma)));
   }
-  m.noise = 1.4826f * median(residual);
-  m.chroma_noise = 1.4826f * median(chroma_off);
+  m.noise = 1.4826f * median_in_place(residual);
+  m.chroma_noise = 1.4826f * median_in_place(chroma_off);
   m.brightness.create(bgr.size(), CV_32F);
   const double sx = 2.0 / std::max(1, bgr.cols - 1), sy = 2.0 / std::max(1, bgr.rows - 1);
   for (int row = 0; row < bgr.rows; ++row) {
@@ -215,7 +210,7 @@ BackdropModel backdrop_from_reference(const cv::Mat& reference, const cv::Mat& f
     const float ref = m.brightness.at<float>(row, col);
     if (ref > 1) ratio.push_back(s.brightness / ref);
   }
-  const float gain = ratio.empty() ? 1.0f : median(ratio);
+  const float gain = ratio.empty() ? 1.0f : median_in_place(ratio);
   if (gain > 0.2f && gain < 5.0f) m.brightness *= gain;
   // The reference's own noise, from the residual of the smoothing, in grey levels.
   cv::Mat grey, grey_smooth, diff;

@@ -5,6 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "base/order_statistics.hpp"
+
 namespace shadescan {
 namespace {
 
@@ -39,9 +41,7 @@ float median_ratio(const cv::Mat& bgr, const cv::Mat& brightness, const cv::Mat&
         ratio.push_back((float(p[col][0]) + p[col][1] + p[col][2]) / (3 * e[col]));
     }
   }
-  if (ratio.empty()) return 0;
-  std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
-  return ratio[ratio.size() / 2];
+  return median_in_place(ratio);
 }
 
 }  // namespace

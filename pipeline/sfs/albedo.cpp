@@ -1,5 +1,6 @@
 #include "pipeline/sfs/albedo.hpp"
 
+#include "base/order_statistics.hpp"
 #include "base/union_find.hpp"
 
 #include <algorithm>
@@ -15,12 +16,6 @@ constexpr float kDarkValue = 0.06f;
 constexpr std::size_t kMinBorderPairs = 10;   // fewer and a border's ratio is not trusted
 constexpr double kFloor = 1.0 / 255;          // the least albedo an 8-bit picture can show
 constexpr double kPercentileSmoothing = 2.0;  // px, Gaussian sigma
-
-double median(std::vector<double>& v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 
 double percentile_of(std::vector<double>& v, double percentile) {
   if (v.empty()) return 1.0;
@@ -75,7 +70,7 @@ std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
     for (int b = a + 1; b < k; ++b) {
       auto& list = ratios[static_cast<std::size_t>(a * k + b)];
       if (list.size() < kMinBorderPairs) continue;
-      const double m = median(list), w = static_cast<double>(list.size());
+      const double m = median_in_place(list), w = static_cast<double>(list.size());
       // Normal equations of w (x_a - x_b - m)^2.
       A.at<double>(a, a) += w;
       A.at<double>(b, b) += w;

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "base/order_statistics.hpp"
+
 namespace shadescan {
 namespace {
 
@@ -144,8 +146,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask,
   {
     std::vector<double> rises;
     for (const RimSample& r : rim) rises.push_back(r.rise);
-    std::nth_element(rises.begin(), rises.begin() + rises.size() / 2, rises.end());
-    const double k = rises[rises.size() / 2];
+    const double k = median_in_place(rises);
     double deepest = 0;
     cv::minMaxLoc(inside_by, nullptr, &deepest, nullptr, nullptr, mask);
     const double lit = (1 - fit.ambient) * std::cos(fit.tilt);
