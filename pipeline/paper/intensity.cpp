@@ -62,26 +62,44 @@ std::vector<double> sample_levels_median(const cv::Mat& bgr, const cv::Mat& mask
   std::vector<double> out = sample_levels(bgr, pixels, kind, depth_scale);
   if (radius <= 0) return out;
   const cv::Rect frame(0, 0, bgr.cols, bgr.rows);
+  // V is max(B, G, R) / 255, monotone in the byte: the median of the bytes gives the same
+  // level as the median of the values, and a selection among bytes costs a fraction of one
+  // among doubles (this stage was 7 % of the whole `paper` frame at 1080p).
+  std::vector<unsigned char> bytes;
   std::vector<double> values;
-  values.reserve(static_cast<std::size_t>((2 * radius + 1) * (2 * radius + 1)));
+  const std::size_t side = static_cast<std::size_t>(2 * radius + 1);
+  bytes.reserve(side * side);
+  values.reserve(side * side);
   for (std::size_t v = 0; v < pixels.size(); ++v) {
     if (!patch[v]) continue;
     const cv::Point q = pixels[v];
     const cv::Rect square =
         cv::Rect(q.x - radius, q.y - radius, 2 * radius + 1, 2 * radius + 1) & frame;
+    bytes.clear();
     values.clear();
     for (int y = square.y; y < square.y + square.height; ++y) {
       const auto* m = mask.ptr<unsigned char>(y);
       const auto* c = bgr.ptr<cv::Vec3b>(y);
       for (int x = square.x; x < square.x + square.width; ++x) {
-        if (m[x] != 0)
-          values.push_back(kind == IntensityKind::value ? hsv_value(c[x]) : rgb_gray(c[x]));
+        if (m[x] == 0) continue;
+        if (kind == IntensityKind::value) {
+          bytes.push_back(std::max({c[x][0], c[x][1], c[x][2]}));
+        } else {
+          values.push_back(rgb_gray(c[x]));
+        }
       }
     }
-    if (values.empty()) continue;  // q on no object pixel: keep its own reading
-    const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-    std::nth_element(values.begin(), mid, values.end());
-    out[v] = std::round(*mid * depth_scale);
+    if (kind == IntensityKind::value) {
+      if (bytes.empty()) continue;  // q on no object pixel: keep its own reading
+      const auto mid = bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2);
+      std::nth_element(bytes.begin(), mid, bytes.end());
+      out[v] = std::round(hsv_value(cv::Vec3b(*mid, *mid, *mid)) * depth_scale);
+    } else {
+      if (values.empty()) continue;
+      const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+      std::nth_element(values.begin(), mid, values.end());
+      out[v] = std::round(*mid * depth_scale);
+    }
   }
   return out;
 }

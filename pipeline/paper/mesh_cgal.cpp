@@ -9,12 +9,12 @@
 #include <algorithm>
 #include <cstring>
 #include <deque>
-#include <numeric>
 #include <unordered_map>
 #include <vector>
 
 #include "base/union_find.hpp"
 #include "pipeline/paper/mesh.hpp"
+#include "pipeline/paper/mesh_boundary.hpp"
 
 namespace shadescan {
 namespace {
@@ -38,12 +38,15 @@ using FaceHandle = Cdt::Face_handle;
 // CGAL 5.5 has no mark_domain_in_triangulation (5.6 does): this is the nesting-level walk of
 // CGAL's polygon_triangulation example. Flood each level up to the constrained edges, then step
 // across them into the next level.
-void mark_level(Cdt& cdt, FaceHandle start, int level, std::deque<Cdt::Edge>& border) {
+// The faces of one level are found in any order (a stack, cheaper than CGAL's queue); the levels
+// themselves come from `border`, which stays first in, first out.
+void mark_level(Cdt& cdt, FaceHandle start, int level, std::deque<Cdt::Edge>& border,
+                std::vector<FaceHandle>& stack) {
   if (start->info().nesting_level != -1) return;
-  std::deque<FaceHandle> queue{start};
-  while (!queue.empty()) {
-    FaceHandle f = queue.front();
-    queue.pop_front();
+  stack.assign(1, start);
+  while (!stack.empty()) {
+    FaceHandle f = stack.back();
+    stack.pop_back();
     if (f->info().nesting_level != -1) continue;
     f->info().nesting_level = level;
     for (int i = 0; i < 3; ++i) {
@@ -52,7 +55,7 @@ void mark_level(Cdt& cdt, FaceHandle start, int level, std::deque<Cdt::Edge>& bo
       if (cdt.is_constrained(Cdt::Edge(f, i))) {
         border.emplace_back(f, i);
       } else {
-        queue.push_back(n);
+        stack.push_back(n);
       }
     }
   }
@@ -60,66 +63,27 @@ void mark_level(Cdt& cdt, FaceHandle start, int level, std::deque<Cdt::Edge>& bo
 
 void mark_domains(Cdt& cdt) {
   std::deque<Cdt::Edge> border;
-  mark_level(cdt, cdt.infinite_face(), 0, border);
+  std::vector<FaceHandle> stack;
+  stack.reserve(static_cast<std::size_t>(cdt.number_of_faces()) + 8);
+  mark_level(cdt, cdt.infinite_face(), 0, border, stack);
   while (!border.empty()) {
     const Cdt::Edge e = border.front();
     border.pop_front();
     FaceHandle n = e.first->neighbor(e.second);
     if (n->info().nesting_level == -1) {
-      mark_level(cdt, n, e.first->info().nesting_level + 1, border);
+      mark_level(cdt, n, e.first->info().nesting_level + 1, border, stack);
     }
   }
-}
-
-// Every undirected edge once, and how many faces share it (1 = on the boundary, 2 = inside).
-struct EdgeCount {
-  std::pair<int, int> edge;
-  int faces;
-};
-
-// Bucketed by the lower vertex, then each bucket (a vertex's few neighbours) sorted on its own:
-// the same sorted list as sorting all 3 F edges at once, in linear time (that sort was 40 % of
-// the mesh stage at 1080p).
-std::vector<EdgeCount> count_edges(const PlanarMesh& m) {
-  const std::size_t n = m.points.size();
-  std::vector<int> start(n + 1, 0);
-  for (const auto& f : m.faces) {
-    for (int i = 0; i < 3; ++i) ++start[std::min(f[i], f[(i + 1) % 3]) + 1];
-  }
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<int> upper(static_cast<std::size_t>(start[n]));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (const auto& f : m.faces) {
-    for (int i = 0; i < 3; ++i) {
-      const int a = f[i], b = f[(i + 1) % 3];
-      upper[static_cast<std::size_t>(fill[std::min(a, b)]++)] = std::max(a, b);
-    }
-  }
-  std::vector<EdgeCount> out;
-  out.reserve(upper.size() / 2 + 8);
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto first = upper.begin() + start[v], last = upper.begin() + start[v + 1];
-    std::sort(first, last);
-    for (auto it = first; it != last; ++it) {
-      const std::pair<int, int> e(static_cast<int>(v), *it);
-      if (it != first && *(it - 1) == *it) {
-        ++out.back().faces;
-      } else {
-        out.push_back({e, 1});
-      }
-    }
-  }
-  return out;
 }
 
 // A vertex where two parts of the outline touch carries two fans of faces joined only at it;
 // OpenMesh and every consumer of a manifold mesh need one vertex per fan. Such a vertex has more
 // than two boundary edges, which finds the rare ones cheaply; each of them is then split, one copy
 // per fan. Returns whether any vertex was split.
-bool split_pinched_vertices(PlanarMesh& m, const std::vector<EdgeCount>& edges) {
+bool split_pinched_vertices(PlanarMesh& m, const std::vector<EdgeUse>& edges) {
   std::vector<int> boundary_degree(m.points.size(), 0);
   for (const auto& e : edges) {
-    if (e.faces == 1) ++boundary_degree[e.edge.first], ++boundary_degree[e.edge.second];
+    if (e.faces == 1) ++boundary_degree[e.low], ++boundary_degree[e.high];
   }
   std::vector<int> pinched;
   for (int v = 0; v < static_cast<int>(boundary_degree.size()); ++v) {
@@ -164,10 +128,10 @@ bool split_pinched_vertices(PlanarMesh& m, const std::vector<EdgeCount>& edges) 
   return true;
 }
 
-void set_edges(PlanarMesh& m, const std::vector<EdgeCount>& edges) {
+void set_edges(PlanarMesh& m, const std::vector<EdgeUse>& edges) {
   m.edges.clear();
   m.edges.reserve(edges.size());
-  for (const auto& e : edges) m.edges.push_back(e.edge);
+  for (const auto& e : edges) m.edges.emplace_back(e.low, e.high);
 }
 
 }  // namespace
@@ -222,8 +186,8 @@ PlanarMesh triangulate(const VertexSet& vertices) {
     if (!f->info().in_domain()) continue;
     m.faces.push_back({index_of(f->vertex(0)), index_of(f->vertex(1)), index_of(f->vertex(2))});
   }
-  auto edges = count_edges(m);
-  if (split_pinched_vertices(m, edges)) edges = count_edges(m);
+  auto edges = edge_uses(m.faces, m.points.size());
+  if (split_pinched_vertices(m, edges)) edges = edge_uses(m.faces, m.points.size());
   set_edges(m, edges);
   return m;
 }

@@ -1,6 +1,8 @@
 // The depth stages on fixtures small enough to work out by hand.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/paper/cutting.hpp"
@@ -8,6 +10,7 @@
 #include "pipeline/paper/intensity.hpp"
 #include "pipeline/paper/median_smooth.hpp"
 #include "pipeline/paper/mesh_boundary.hpp"
+#include "pipeline/pixel_values.hpp"
 
 namespace shadescan {
 namespace {
@@ -165,6 +168,73 @@ TEST(Intensity, APatchMedianIgnoresAHotPixelAndTheBackdrop) {
             (std::vector<double>{100, object}));
   EXPECT_EQ(sample_levels_median(image, mask, pixels, {1, 1}, IntensityKind::value, 100, 0),
             (std::vector<double>{100, object}));
+}
+
+// The patch median against the definition: the (n / 2)-th smallest intensity of the object
+// pixels in the square, for both intensities, on noise where every patch differs.
+TEST(Intensity, APatchMedianIsTheMiddleOfTheSquaresObjectPixels) {
+  cv::Mat image(40, 50, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+  cv::Mat mask(image.size(), CV_8U);
+  cv::randu(mask, 0, 2);
+  mask *= 255;
+  std::vector<cv::Point> pixels;
+  for (int y = 0; y < image.rows; y += 3)
+    for (int x = 0; x < image.cols; x += 4) pixels.emplace_back(x, y);
+  const std::vector<char> patch(pixels.size(), 1);
+  for (const auto kind : {IntensityKind::value, IntensityKind::gray}) {
+    const auto got = sample_levels_median(image, mask, pixels, patch, kind, 100, 3);
+    ASSERT_EQ(got.size(), pixels.size());
+    for (std::size_t v = 0; v < pixels.size(); ++v) {
+      std::vector<double> values;
+      for (int y = pixels[v].y - 3; y <= pixels[v].y + 3; ++y) {
+        for (int x = pixels[v].x - 3; x <= pixels[v].x + 3; ++x) {
+          if (x < 0 || y < 0 || x >= image.cols || y >= image.rows) continue;
+          if (mask.at<unsigned char>(y, x) == 0) continue;
+          const auto c = image.at<cv::Vec3b>(y, x);
+          values.push_back(kind == IntensityKind::value ? hsv_value(c) : rgb_gray(c));
+        }
+      }
+      ASSERT_FALSE(values.empty());
+      std::sort(values.begin(), values.end());
+      EXPECT_EQ(got[v], std::round(values[values.size() / 2] * 100)) << "vertex " << v;
+    }
+  }
+}
+
+// Every edge once, ascending, with the faces that have it and the first face's direction; the
+// strip's outline is what only one face has. A face repeated (a mesh not manifold there) gives
+// its three edges one more face each.
+TEST(MeshBoundary, EdgeUsesCountTheFacesOfEveryEdge) {
+  PlanarMesh m = strip(4);
+  m.faces.push_back(m.faces[2]);
+  std::map<std::pair<int, int>, std::pair<int, std::pair<int, int>>> expected;  // faces, first
+  for (const auto& f : m.faces) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = f[i], b = f[(i + 1) % 3];
+      auto [it, fresh] = expected.try_emplace({std::min(a, b), std::max(a, b)},
+                                              std::make_pair(0, std::make_pair(a, b)));
+      ++it->second.first;
+    }
+  }
+  const auto uses = edge_uses(m.faces, m.points.size());
+  ASSERT_EQ(uses.size(), expected.size());
+  auto want = expected.begin();
+  int open = 0;
+  for (const auto& e : uses) {
+    EXPECT_EQ(std::make_pair(e.low, e.high), want->first);
+    EXPECT_EQ(e.faces, want->second.first) << e.low << "-" << e.high;
+    EXPECT_EQ(std::make_pair(e.from, e.to), want->second.second) << e.low << "-" << e.high;
+    open += e.faces == 1;
+    ++want;
+  }
+  // The strip's outline: 2 + 2 sides across the ends, 3 + 3 along the rows; repeating face 2
+  // ({1, 5, 2}) gives the top row's side 1-2 a second face.
+  EXPECT_EQ(open, 9);
+  const auto sides = open_sides(m.faces);
+  EXPECT_EQ(sides.size(), 9u);
+  // Face {0, 4, 1} runs 0 -> 4 -> 1 -> 0: its side on the top row is open, run 1 -> 0.
+  EXPECT_NE(std::find(sides.begin(), sides.end(), std::make_pair(1, 0)), sides.end());
 }
 
 TEST(MedianSmooth, TakesTheMedianWithinTheRadius) {
