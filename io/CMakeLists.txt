@@ -11,8 +11,8 @@ shadescan_library(shadescan_images
   PRIVATE PkgConfig::TURBOJPEG PkgConfig::PNG PkgConfig::WEBP opencv_imgproc)
 
 shadescan_library(shadescan_models
-  HEADERS model.hpp model_files.hpp model_transfer.hpp ply_header.hpp glb_file.hpp gltf.hpp
-  SOURCES model.cpp model_files.cpp model_transfer.cpp ply_header.cpp glb_file.cpp
+  HEADERS model.hpp model_faces.hpp model_files.hpp model_transfer.hpp ply_header.hpp glb_file.hpp gltf.hpp
+  SOURCES model.cpp model_faces.cpp model_files.cpp model_transfer.cpp ply_header.cpp glb_file.cpp
   PUBLIC shadescan_pipeline shadescan_base OpenMeshCore
   PRIVATE shadescan_images nlohmann_json::nlohmann_json)
 # tinygltf's header, as a system header (its code is not warning-clean under -Wpedantic).

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "base/error.hpp"
+#include "io/model_faces.hpp"
 #include "pipeline/paper/mesh_boundary.hpp"
 
 namespace shadescan {
@@ -23,7 +23,7 @@ std::vector<Face> model_faces(const PlanarMesh& mesh) {
   return out;
 }
 
-Model::VertexHandle add_vertex(Model& m, const Reconstruction& r, std::size_t i, float z) {
+void add_vertex(Model& m, const Reconstruction& r, std::size_t i, float z) {
   const auto& p = r.mesh.points[i];
   const float w = static_cast<float>(r.image_size.width);
   const float h = static_cast<float>(r.image_size.height);
@@ -31,14 +31,6 @@ Model::VertexHandle add_vertex(Model& m, const Reconstruction& r, std::size_t i,
   const auto& c = r.color[i];  // BGR
   m.set_color(v, Model::Color(c[2], c[1], c[0]));
   m.set_texcoord2D(v, Model::TexCoord2D(p.x / w, 1.0f - p.y / h));
-  return v;
-}
-
-void add_face(Model& m, Model::VertexHandle a, Model::VertexHandle b, Model::VertexHandle c) {
-  // The mesh is manifold by construction (mesh_cgal.cpp splits touching outline vertices); a face
-  // OpenMesh refuses would be a hole in a model that claims to be closed.
-  if (!m.add_face(a, b, c).is_valid())
-    throw Error(ErrorKind::internal, "the model's mesh is not manifold");
 }
 
 Model empty_model() {
@@ -62,17 +54,23 @@ Model build_model(const Reconstruction& r, const Params& params) {
   double lowest = std::numeric_limits<double>::infinity();
   for (double d : r.depth) lowest = std::min(lowest, d);
   const float back = static_cast<float>((n > 0 ? lowest : 0) - params.base_depth);
-  std::vector<Model::VertexHandle> top(n), bottom(n);
-  for (std::size_t i = 0; i < n; ++i) top[i] = add_vertex(m, r, i, static_cast<float>(r.depth[i]));
-  for (std::size_t i = 0; i < n; ++i) bottom[i] = add_vertex(m, r, i, back);
-  for (const auto& f : faces) add_face(m, top[f[0]], top[f[1]], top[f[2]]);
-  for (const auto& f : faces) add_face(m, bottom[f[0]], bottom[f[2]], bottom[f[1]]);
+  // Vertex i of the relief is model vertex i, its copy on the back n + i.
+  for (std::size_t i = 0; i < n; ++i) add_vertex(m, r, i, static_cast<float>(r.depth[i]));
+  for (std::size_t i = 0; i < n; ++i) add_vertex(m, r, i, back);
+  const int b = static_cast<int>(n);
+  std::vector<Face> solid;
+  solid.reserve(2 * faces.size() + 2 * walls.size());
+  solid.insert(solid.end(), faces.begin(), faces.end());
+  for (const auto& f : faces) solid.push_back({b + f[0], b + f[2], b + f[1]});
   // The top runs u -> v along its outline, so the wall runs v -> u there, and u' -> v' along the
   // back, which runs v' -> u': each edge is run both ways, the orientation of a closed surface.
   for (const auto& [u, v] : walls) {
-    add_face(m, top[v], top[u], bottom[u]);
-    add_face(m, top[v], bottom[u], bottom[v]);
+    solid.push_back({v, u, b + u});
+    solid.push_back({v, b + u, b + v});
   }
+  // The mesh is manifold by construction (mesh_cgal.cpp splits touching outline vertices); a face
+  // that would not be is refused, not left as a hole in a model that claims to be closed.
+  add_faces(m, solid);
   m.update_normals();
   return m;
 }
@@ -80,13 +78,11 @@ Model build_model(const Reconstruction& r, const Params& params) {
 Model build_model(const Reconstruction& r) {
   Model m = empty_model();
   m.reserve(r.mesh.points.size(), r.mesh.edges.size(), r.mesh.faces.size());
-  std::vector<Model::VertexHandle> handle;
-  handle.reserve(r.mesh.points.size());
   for (std::size_t i = 0; i < r.mesh.points.size(); ++i)
-    handle.push_back(add_vertex(m, r, i, static_cast<float>(r.depth[i])));
+    add_vertex(m, r, i, static_cast<float>(r.depth[i]));
   // The planar mesh is counter-clockwise with y pointing down; flipping y to point up reverses
   // that, so the corners are taken in reverse to face the camera (+z): model_faces.
-  for (const auto& f : model_faces(r.mesh)) m.add_face(handle[f[0]], handle[f[1]], handle[f[2]]);
+  add_faces(m, model_faces(r.mesh));
   m.update_normals();
   return m;
 }

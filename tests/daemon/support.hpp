@@ -144,6 +144,16 @@ class DaemonProcess {
   DaemonProcess& operator=(const DaemonProcess&) = delete;
 
   bool started() const { return pid_ > 0; }
+  // Whether the process blocks `sig` now (its main thread's mask, /proc/PID/status SigBlk).
+  bool blocks(int sig) const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("SigBlk:", 0) != 0) continue;
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return ((mask >> (sig - 1)) & 1) != 0;
+    }
+    return false;
+  }
   void signal(int sig) const {
     if (pid_ > 0 && !status_) ::kill(pid_, sig);
   }

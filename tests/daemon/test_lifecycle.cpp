@@ -22,15 +22,10 @@ std::string watch_config(const fs::path& dir, const std::string& pipeline) {
 // comes while the daemon's libraries load, while it reads its configuration or opens the spool
 // waits for the loop, which then stops cleanly. Only a signal sent before the launcher ran its
 // first instruction kills it: nothing in a process can catch that one, and systemd counts
-// death by SIGTERM as a clean stop. At 0 ms that race is allowed (under the sanitizers, whose
-// runtime starts first, up to 50 ms); after it, it is not.
-#ifdef SHADESCAN_SANITIZED
-// ASan's runtime maps its shadow memory before the launcher's first instruction: tens of ms.
-constexpr int race_window_ms = 50;
-#else
-constexpr int race_window_ms = 0;
-#endif
-
+// death by SIGTERM as a clean stop. That window is the dynamic loader's start of the launcher
+// (a few ms; more on a loaded machine, and under the sanitizers, whose runtime starts first):
+// a death by SIGTERM is allowed only when the signal went out while the process did not yet
+// block it, and 100 ms after exec the launcher must have blocked it.
 TEST(Lifecycle, SigtermAtAnyMomentOfStartUpIsAnsweredWithExitZero) {
   TempDir dir;
   write_text(dir / "cfg.toml", watch_config(dir.path(), ""));
@@ -38,12 +33,16 @@ TEST(Lifecycle, SigtermAtAnyMomentOfStartUpIsAnsweredWithExitZero) {
     DaemonProcess daemon(dir / "cfg.toml", dir / "log");
     ASSERT_TRUE(daemon.started());
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    const bool blocked = daemon.blocks(SIGTERM);
+    if (delay_ms >= 100) {
+      EXPECT_TRUE(blocked) << "SIGTERM not blocked " << delay_ms << " ms after exec";
+    }
     const auto sent = std::chrono::steady_clock::now();
     daemon.signal(SIGTERM);
     const std::optional<int> code = daemon.wait(5s);
     ASSERT_TRUE(code) << "still running 5 s after SIGTERM at " << delay_ms << " ms";
     EXPECT_LT(std::chrono::steady_clock::now() - sent, 5s);
-    if (delay_ms <= race_window_ms && *code == -SIGTERM) continue;
+    if (!blocked && *code == -SIGTERM) continue;  // sent before the launcher's first instruction
     EXPECT_EQ(*code, 0) << "SIGTERM at " << delay_ms << " ms\n" << daemon.log();
   }
 }
