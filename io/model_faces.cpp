@@ -25,11 +25,11 @@ void add_faces(Model& m, const std::vector<std::array<int, 3>>& faces) {
   for (const auto& f : faces) {
     for (const int c : f) {
       if (c < 0 || static_cast<std::size_t>(c) >= nv)
-        throw Error(ErrorKind::internal, "a face names a vertex the model does not have");
+        not_manifold(m, "a face names a vertex the model does not have");
     }
-    if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0])
-      throw Error(ErrorKind::internal, "a face repeats a corner");
+    if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) not_manifold(m, "a face repeats a corner");
   }
+
   const std::vector<EdgeUse> edges = edge_uses(faces, nv);
 
   // Edge k is halfedges 2k (low -> high) and 2k + 1 (high -> low), created in (low, high)

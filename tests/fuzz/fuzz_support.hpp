@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -50,6 +51,13 @@ inline std::filesystem::path scratch_file(const std::string& name,
                                           std::span<const unsigned char> bytes) {
   const std::filesystem::path path = scratch_dir() / name;
   std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f && errno == ENOENT) {
+    // A campaign runs for hours: a cleaner of $TMPDIR (systemd-tmpfiles, a hand) may have taken
+    // the directory, which is no finding of the target's.
+    std::error_code ignored;
+    std::filesystem::create_directories(scratch_dir(), ignored);
+    f = std::fopen(path.c_str(), "wb");
+  }
   if (!f) fail("cannot create " + path.string());
   if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size())
     fail("cannot write " + path.string());
