@@ -18,6 +18,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -27,8 +29,11 @@
 #include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <climits>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <initializer_list>
 #include <mutex>
@@ -252,18 +257,14 @@ Model requested_model() {
   return m;
 }
 
-// In the child: OpenMesh reads the untrusted file and writes the mesh to `out` as plain arrays
-// (model_transfer.hpp). Never returns.
-[[noreturn]] void read_in_child(const fs::path& path, int out) {
-  // Die by the signal, quietly: a crash handler inherited from the parent (a fuzzer's, a crash
-  // reporter's) must not take this child's death for the parent's.
-  for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP})
-    std::signal(sig, SIG_DFL);
-#ifdef SHADESCAN_SANITIZER_HOOKS
-  // Under a sanitizer, what it finds in OpenMesh here is this child's report: the fuzzer's death
-  // callback (which saves the input as the parent's crash) is not this child's to run.
-  __sanitizer_set_death_callback(nullptr);
-#endif
+// A reader's answer: 0 with the mesh as plain arrays (model_transfer.hpp), 3 when OpenMesh
+// found no valid file, 5 when it threw.
+struct ReaderAnswer {
+  int code = 5;
+  std::string bytes;
+};
+
+ReaderAnswer read_here(const fs::path& path) {
   try {
     Model m = requested_model();
     Options opt = Options::VertexColor;
@@ -274,19 +275,64 @@ Model requested_model() {
       const QuietOpenMesh quiet;
       ok = OpenMesh::IO::read_mesh(m, path.string(), opt);
     }
-    if (!ok) std::_Exit(3);
-    const std::string bytes =
-        flatten_model(m, {opt.check(Options::VertexColor), opt.check(Options::VertexTexCoord),
-                          opt.check(Options::VertexNormal)});
-    for (std::size_t done = 0; done < bytes.size();) {
-      const ssize_t n = ::write(out, bytes.data() + done, bytes.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) std::_Exit(4);
-      done += static_cast<std::size_t>(n);
-    }
-    std::_Exit(0);
+    if (!ok) return {3, {}};
+    return {0,
+            flatten_model(m, {opt.check(Options::VertexColor), opt.check(Options::VertexTexCoord),
+                              opt.check(Options::VertexNormal)})};
   } catch (...) {
-    std::_Exit(5);
+    return {5, {}};
+  }
+}
+
+// What a reader child does first: die by a signal quietly. A crash handler inherited from the
+// parent (a fuzzer's, a crash reporter's) must not take this child's death for the parent's.
+void become_reader_child() {
+  for (const int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP})
+    std::signal(sig, SIG_DFL);
+#ifdef SHADESCAN_SANITIZER_HOOKS
+  // Under a sanitizer, what it finds in OpenMesh here is this child's report: the fuzzer's death
+  // callback (which saves the input as the parent's crash) is not this child's to run.
+  __sanitizer_set_death_callback(nullptr);
+#endif
+}
+
+bool write_all(int fd, std::string_view bytes) {
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::send(fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// In the child of read_model: reads the one file, writes the mesh to `out`, exits with the
+// answer's code. Never returns.
+[[noreturn]] void read_in_child(const fs::path& path, int out) {
+  become_reader_child();
+  const ReaderAnswer answer = read_here(path);
+  if (answer.code != 0) std::_Exit(answer.code);
+  std::_Exit(write_all(out, answer.bytes) ? 0 : 4);
+}
+
+// Reads from fd until EOF, or `want` bytes when want > 0; false at the deadline.
+bool read_until(int fd, std::string& bytes, std::size_t want,
+                std::chrono::steady_clock::time_point deadline) {
+  for (char buffer[65536];;) {
+    if (want > 0 && bytes.size() >= want) return true;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd pfd{fd, POLLIN, 0};
+    const int wait_ms = static_cast<int>(std::min<std::int64_t>(left.count(), 1 << 30));
+    if (::poll(&pfd, 1, wait_ms) < 0 && errno != EINTR) return true;
+    if (pfd.revents == 0) continue;
+    const std::size_t room =
+        want > 0 ? std::min(sizeof buffer, want - bytes.size()) : sizeof buffer;
+    const ssize_t n = ::read(fd, buffer, room);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return true;
+    bytes.append(buffer, static_cast<std::size_t>(n));
   }
 }
 
@@ -302,84 +348,48 @@ std::string file_head(const fs::path& path, std::uintmax_t file_bytes) {
 
 // A reader that does not finish in this time is taken for one of OpenMesh's hangs: 2 s, and a
 // second more for every 10 MB (a million-face .om reads in well under that).
-std::chrono::milliseconds read_timeout(std::uintmax_t file_bytes) {
-  return std::chrono::milliseconds(2000 + static_cast<std::int64_t>(file_bytes / 10'000));
+std::chrono::steady_clock::time_point read_deadline(const fs::path& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  return std::chrono::steady_clock::now() +
+         std::chrono::milliseconds(2000 + static_cast<std::int64_t>(ec ? 0 : bytes / 10'000));
 }
 
-}  // namespace
+[[noreturn]] void refuse(const fs::path& path, const std::string& why) {
+  throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": " + why);
+}
 
-// OpenMesh's readers trust their input: fuzzing found a heap write out of bounds and an assert in
-// the .om reader, and .ply headers its reader never returns from. A model file may come from
-// anywhere, so OpenMesh reads it in a child process: a crash, abort or hang there costs a clear
-// error here, not the program. The child hands the mesh back as plain arrays that the parent
-// checks in full before it builds its own mesh from them: the child's mesh may be as damaged as
-// the file (fuzzing found faces naming vertices that were not there). A .ply header is checked
-// here first, so that the hangs known cost no time-out.
-Model read_model(const fs::path& path) {
+// What is checked before any reader runs: the format by the name, a regular file, and a .ply
+// header against the grammar (the hangs of OpenMesh's .ply header reader that fuzzing found cost
+// no time-out so). Returns the lowercase extension.
+std::string check_model_file(const fs::path& path) {
   const std::string ext = lowercase_extension(path);
-  if (!is_model_format(ext))
-    throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": not a model file");
+  if (!is_model_format(ext)) refuse(path, "not a model file");
   if (ext == "glb")
-    throw Error(ErrorKind::bad_input, "cannot read " + path.string() +
-                                          ": .glb is written for viewers, not read back; use the "
-                                          ".om or .ply of the same model");
+    refuse(path,
+           ".glb is written for viewers, not read back; use the .om or .ply of the same "
+           "model");
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw Error(ErrorKind::bad_input,
-                "cannot read " + path.string() + ": " + (ec ? ec.message() : "not a regular file"));
-  const auto refuse = [&](const std::string& why) {
-    throw Error(ErrorKind::bad_input, "cannot read " + path.string() + ": " + why);
-  };
-
+  if (!fs::is_regular_file(path, ec)) refuse(path, ec ? ec.message() : "not a regular file");
   if (ext == "ply") {
     try {
       const std::uintmax_t bytes = fs::file_size(path, ec);
       check_ply_header(file_head(path, ec ? std::uintmax_t{1} << 20 : bytes), bytes);
     } catch (const Error& e) {
-      refuse(e.what());
+      refuse(path, e.what());
     }
   }
+  return ext;
+}
 
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(ErrorKind::io, "pipe: " + errno_text(errno));
-  OwnedFd from_child(fds[0]);
-  OwnedFd to_parent(fds[1]);
-  const pid_t child = ::fork();
-  if (child < 0) throw Error(ErrorKind::io, "fork: " + errno_text(errno));
-  if (child == 0) {
-    from_child = OwnedFd();
-    read_in_child(path, to_parent.get());
-  }
-  to_parent = OwnedFd();  // the child's end only: EOF when the child is done
-  std::string bytes;
-  const auto deadline = std::chrono::steady_clock::now() + read_timeout(fs::file_size(path, ec));
-  bool timed_out = false;
-  for (char buffer[65536];;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd pfd{from_child.get(), POLLIN, 0};
-    if (::poll(&pfd, 1, static_cast<int>(left.count())) < 0 && errno != EINTR) break;
-    if (pfd.revents == 0) continue;
-    const ssize_t n = ::read(from_child.get(), buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    bytes.append(buffer, static_cast<std::size_t>(n));
-  }
-  if (timed_out) ::kill(child, SIGKILL);
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (timed_out) refuse("the reader did not finish (a damaged header?)");
-  if (WIFSIGNALED(status) ||
-      (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3))
-    refuse("damaged ." + ext + " file (its reader failed)");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) == 3 || bytes.empty())
-    refuse("not a valid ." + ext);
-
+// The reader's answer, judged: `died` when it was killed by a signal or ended without answering.
+// The arrays are checked in full before a mesh is built from them: the child's mesh may be as
+// damaged as the file (fuzzing found faces naming vertices that were not there).
+Model accept_answer(const fs::path& path, const std::string& ext, bool died, int code,
+                    const std::string& bytes) {
+  if (died || (code != 0 && code != 3))
+    refuse(path, "damaged ." + ext + " file (its reader failed)");
+  if (code == 3 || bytes.empty()) refuse(path, "not a valid ." + ext);
   std::string damage;
   try {
     const QuietOpenMesh quiet;  // add_face reports the faces it refuses on omerr
@@ -387,8 +397,137 @@ Model read_model(const fs::path& path) {
   } catch (const Error& e) {
     damage = e.what();
   }
-  refuse("damaged ." + ext + " file (" + damage + ")");
-  return {};  // not reached: refuse throws
+  refuse(path, "damaged ." + ext + " file (" + damage + ")");
+}
+
+// The socket pair between a reader and its child; send() with MSG_NOSIGNAL, so that a child
+// that died costs an error, not the parent's SIGPIPE.
+std::pair<OwnedFd, OwnedFd> reader_sockets() {
+  int fds[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
+    throw Error(ErrorKind::io, "socketpair: " + errno_text(errno));
+  return {OwnedFd(fds[0]), OwnedFd(fds[1])};
+}
+
+void reap(pid_t child, int& status) {
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+}
+
+}  // namespace
+
+// OpenMesh's readers trust their input: fuzzing found a heap write out of bounds and an assert in
+// the .om reader, and .ply headers its reader never returns from. A model file may come from
+// anywhere, so OpenMesh reads it in a child process: a crash, abort or hang there costs a clear
+// error here, not the program. The child hands the mesh back as plain arrays that are checked in
+// full before a mesh is built from them.
+Model read_model(const fs::path& path) {
+  const std::string ext = check_model_file(path);
+  auto [parent_end, child_end] = reader_sockets();
+  const pid_t child = ::fork();
+  if (child < 0) throw Error(ErrorKind::io, "fork: " + errno_text(errno));
+  if (child == 0) {
+    parent_end = OwnedFd();
+    read_in_child(path, child_end.get());
+  }
+  child_end = OwnedFd();  // the child's end only: EOF when the child is done
+  std::string bytes;
+  const bool finished = read_until(parent_end.get(), bytes, 0, read_deadline(path));
+  if (!finished) ::kill(child, SIGKILL);
+  int status = 0;
+  reap(child, status);
+  if (!finished) refuse(path, "the reader did not finish (a damaged header?)");
+  return accept_answer(path, ext, !WIFEXITED(status), WIFEXITED(status) ? WEXITSTATUS(status) : 0,
+                       bytes);
+}
+
+// The child of a ModelReader: answers requests (a path's length, 8 bytes, then the path) with the
+// code (1 byte), the length of the arrays (8 bytes) and the arrays, until its socket closes.
+[[noreturn]] void serve_reads(int fd) {
+  become_reader_child();
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the reader
+  for (;;) {
+    std::string request;
+    if (!read_until(fd, request, 8, std::chrono::steady_clock::time_point::max()) ||
+        request.size() < 8)
+      std::_Exit(0);
+    std::uint64_t length = 0;
+    std::memcpy(&length, request.data(), 8);
+    std::string name;
+    if (length == 0 || length > PATH_MAX ||
+        !read_until(fd, name, length, std::chrono::steady_clock::time_point::max()) ||
+        name.size() != length)
+      std::_Exit(0);
+    const ReaderAnswer answer = read_here(fs::path(name));
+    std::string reply(9, '\0');
+    reply[0] = static_cast<char>(answer.code);
+    const std::uint64_t size = answer.bytes.size();
+    std::memcpy(reply.data() + 1, &size, 8);
+    if (!write_all(fd, reply) || !write_all(fd, answer.bytes)) std::_Exit(4);
+  }
+}
+
+ModelReader::ModelReader() = default;
+
+ModelReader::~ModelReader() { stop(); }
+
+void ModelReader::stop() {
+  if (child_ <= 0) return;
+  socket_ = OwnedFd();  // the child reads EOF and exits
+  int status = 0;
+  reap(child_, status);
+  child_ = -1;
+  reads_ = 0;
+}
+
+Model ModelReader::read(const fs::path& path) {
+  const std::string ext = check_model_file(path);
+  if (child_ > 0 && reads_ >= kReadsPerChild) stop();
+  if (child_ <= 0) {
+    auto [parent_end, child_end] = reader_sockets();
+    const pid_t child = ::fork();
+    if (child < 0) throw Error(ErrorKind::io, "fork: " + errno_text(errno));
+    if (child == 0) {
+      parent_end = OwnedFd();
+      serve_reads(child_end.get());
+    }
+    child_ = child;
+    socket_ = std::move(parent_end);
+  }
+  ++reads_;
+  const std::string name = path.string();
+  std::string request(8, '\0');
+  const std::uint64_t length = name.size();
+  std::memcpy(request.data(), &length, 8);
+  request += name;
+  const auto deadline = read_deadline(path);
+  std::string head;
+  bool answered = write_all(socket_.get(), request) &&
+                  read_until(socket_.get(), head, 9, deadline) && head.size() == 9;
+  std::string bytes;
+  if (answered) {
+    std::uint64_t size = 0;
+    std::memcpy(&size, head.data() + 1, 8);
+    answered =
+        size == 0 || (read_until(socket_.get(), bytes, size, deadline) && bytes.size() == size);
+  }
+  if (!answered) {
+    // Dead (a crash in OpenMesh), hung or cut short: this child is done; the next read forks
+    // another.
+    int status = 0;
+    const bool hung = ::waitpid(child_, &status, WNOHANG) == 0;
+    if (hung) {
+      ::kill(child_, SIGKILL);
+      reap(child_, status);
+    }
+    socket_ = OwnedFd();
+    child_ = -1;
+    reads_ = 0;
+    if (hung && std::chrono::steady_clock::now() >= deadline)
+      refuse(path, "the reader did not finish (a damaged header?)");
+    return accept_answer(path, ext, true, 0, {});
+  }
+  return accept_answer(path, ext, false, static_cast<unsigned char>(head[0]), bytes);
 }
 
 }  // namespace shadescan

@@ -1,12 +1,15 @@
 #pragma once
 // Writing and reading models. Formats are chosen by name: "om", "ply", "obj", "stl", "glb".
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "base/owned_fd.hpp"
 #include "io/model.hpp"
 
 namespace shadescan {
@@ -29,7 +32,28 @@ std::vector<std::filesystem::path> write_model(const Model& model, const std::fi
                                                const cv::Mat& texture, bool durable = true);
 
 // Reads a model written by write_model (.om, .ply with what they hold; .obj and .stl positions;
-// not .glb). Throws Error(bad_input) when the file cannot be read.
+// not .glb). Throws Error(bad_input) when the file cannot be read. OpenMesh reads the file in a
+// child process, forked for this one read.
 Model read_model(const std::filesystem::path& path);
+
+// read_model for a caller reading many files (the model_read fuzz target: a fork per file was
+// 25 ms of each of its executions): one child process reads them all, and a new one is forked
+// after a child crashed, hung or read kReadsPerChild files. The same checks and answers as
+// read_model. Not for use from several threads at once.
+class ModelReader {
+ public:
+  static constexpr int kReadsPerChild = 1000;  // bounds what a child's heap may gather
+  ModelReader();
+  ~ModelReader();
+  ModelReader(const ModelReader&) = delete;
+  ModelReader& operator=(const ModelReader&) = delete;
+  Model read(const std::filesystem::path& path);
+
+ private:
+  void stop();
+  pid_t child_ = -1;
+  OwnedFd socket_;
+  int reads_ = 0;
+};
 
 }  // namespace shadescan

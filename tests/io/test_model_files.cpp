@@ -87,32 +87,77 @@ class ModelIo : public ::testing::Test {
 // Found by fuzzing (tests/fuzz/crashes/model_read, issue 11: `render` crashed on 11 of 400
 // mutated model files): OpenMesh's .om reader wrote out of bounds or asserted, its .ply header
 // reader never returned. Each is now a clear bad_input, and this process lives on.
-TEST(ModelRead, DamagedFilesOpenMeshCannotReadSafelyAreBadInput) {
+// The model files of the fuzz target's reproducers (tests/fuzz/crashes/model_read; an input is a
+// format byte, then the file), each written into `dir` as `stem` with its format's extension.
+std::vector<fs::path> reproducer_files(const fs::path& dir, const std::string& stem) {
   const char* source = std::getenv("SHADESCAN_SOURCE_DIR");
-  ASSERT_NE(source, nullptr) << "run through ctest";
+  if (source == nullptr) ADD_FAILURE() << "run through ctest";
   static const char* const formats[4] = {"om", "ply", "obj", "stl"};
-  const fs::path crashes = fs::path(source) / "tests" / "fuzz" / "crashes" / "model_read";
+  std::vector<fs::path> out;
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(source ? source : ".") / "tests" /
+                                                  "fuzz" / "crashes" / "model_read")) {
+    if (entry.path().extension() == ".md") continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    if (bytes.empty()) {
+      ADD_FAILURE() << entry.path() << " is empty";
+      continue;
+    }
+    out.push_back(dir / (stem + std::to_string(n++) + "." +
+                         formats[static_cast<unsigned char>(bytes[0]) % 4]));
+    std::ofstream(out.back(), std::ios::binary) << bytes.substr(1);
+  }
+  return out;
+}
+
+TEST(ModelRead, DamagedFilesOpenMeshCannotReadSafelyAreBadInput) {
   const fs::path dir =
       fs::temp_directory_path() / ("shadescan-model-read-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   int tried = 0;
-  for (const auto& entry : fs::directory_iterator(crashes)) {
-    if (entry.path().extension() == ".md") continue;
-    std::ifstream in(entry.path(), std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), {});
-    ASSERT_FALSE(bytes.empty());
-    // The fuzz input: a format byte, then the file.
-    const fs::path file =
-        dir / ("model." + std::string(formats[static_cast<unsigned char>(bytes[0]) % 4]));
-    std::ofstream(file, std::ios::binary) << bytes.substr(1);
+  for (const fs::path& file : reproducer_files(dir, "model")) {
     std::string msg;
-    EXPECT_EQ(test::thrown_kind([&] { read_model(file); }, &msg), ErrorKind::bad_input)
-        << entry.path();
+    EXPECT_EQ(test::thrown_kind([&] { read_model(file); }, &msg), ErrorKind::bad_input) << file;
     EXPECT_NE(msg.find(file.string()), std::string::npos) << msg;
     ++tried;
   }
   fs::remove_all(dir);
   EXPECT_GE(tried, 3);
+}
+
+// One ModelReader for many files, as the fuzz target reads: between good files, each damaged
+// file the fuzzing found (OpenMesh asserting or writing out of bounds in the child, a .ply
+// header it never returns from) is refused as read_model refuses it, and the next good file
+// still reads, in a new child where the old one died.
+TEST_F(ModelIo, AReaderOfManyFilesAnswersAsReadModelAndOutlivesItsChildsCrashes) {
+  write_model(model, dir, "good", "om", {});
+  write_model(model, dir, "good", "ply", {});
+  ModelReader reader;
+  const auto expect_good = [&](const fs::path& file) {
+    const Model back = reader.read(file);
+    EXPECT_EQ(back.n_vertices(), 4u) << file;
+    EXPECT_EQ(back.n_faces(), 2u) << file;
+    EXPECT_EQ(back.point(back.vertex_handle(2)), model.point(model.vertex_handle(2))) << file;
+  };
+  expect_good(dir / "good.om");
+  int bad = 0;
+  for (const fs::path& file : reproducer_files(dir, "bad")) {
+    std::string from_reader, from_read_model;
+    EXPECT_EQ(test::thrown_kind([&] { reader.read(file); }, &from_reader), ErrorKind::bad_input)
+        << file;
+    EXPECT_EQ(test::thrown_kind([&] { read_model(file); }, &from_read_model), ErrorKind::bad_input);
+    EXPECT_EQ(from_reader, from_read_model) << file;
+    expect_good(dir / (bad % 2 == 0 ? "good.ply" : "good.om"));
+    ++bad;
+  }
+  EXPECT_GE(bad, 3);
+  // Garbage that OpenMesh refuses without dying, then more good files in the same child.
+  std::ofstream(dir / "junk.om", std::ios::binary) << "not an OpenMesh file at all";
+  std::string msg;
+  EXPECT_EQ(test::thrown_kind([&] { reader.read(dir / "junk.om"); }, &msg), ErrorKind::bad_input);
+  EXPECT_NE(msg.find("not a valid .om"), std::string::npos) << msg;
+  for (int i = 0; i < 5; ++i) expect_good(dir / "good.ply");
 }
 
 TEST(ModelFormats, ListAndExtensions) {
