@@ -443,7 +443,7 @@ Model read_model(const fs::path& path) {
 
 // The child of a ModelReader: answers requests (a path's length, 8 bytes, then the path) with the
 // code (1 byte), the length of the arrays (8 bytes) and the arrays, until its socket closes.
-[[noreturn]] void serve_reads(int fd) {
+[[noreturn]] static void serve_reads(int fd) {
   become_reader_child();
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the reader
   for (;;) {
