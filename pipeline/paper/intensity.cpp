@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/error.hpp"
+#include "base/order_statistics.hpp"
 #include "pipeline/pixel_values.hpp"
 
 namespace shadescan {
@@ -89,16 +90,12 @@ std::vector<double> sample_levels_median(const cv::Mat& bgr, const cv::Mat& mask
         }
       }
     }
+    if (bytes.empty() && values.empty()) continue;  // q on no object pixel: keep its own reading
     if (kind == IntensityKind::value) {
-      if (bytes.empty()) continue;  // q on no object pixel: keep its own reading
-      const auto mid = bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2);
-      std::nth_element(bytes.begin(), mid, bytes.end());
-      out[v] = std::round(hsv_value(cv::Vec3b(*mid, *mid, *mid)) * depth_scale);
+      const unsigned char mid = median_in_place(bytes);
+      out[v] = std::round(hsv_value(cv::Vec3b(mid, mid, mid)) * depth_scale);
     } else {
-      if (values.empty()) continue;
-      const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-      std::nth_element(values.begin(), mid, values.end());
-      out[v] = std::round(*mid * depth_scale);
+      out[v] = std::round(median_in_place(values) * depth_scale);
     }
   }
   return out;
