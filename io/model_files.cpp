@@ -480,30 +480,50 @@ void ModelReader::stop() {
   reads_ = 0;
 }
 
+void ModelReader::start() {
+  auto [parent_end, child_end] = reader_sockets();
+  const pid_t child = ::fork();
+  if (child < 0) throw Error(ErrorKind::io, "fork: " + errno_text(errno));
+  if (child == 0) {
+    parent_end = OwnedFd();
+    serve_reads(child_end.get());
+  }
+  child_ = child;
+  socket_ = std::move(parent_end);
+}
+
+void ModelReader::forget_child() {
+  socket_ = OwnedFd();
+  child_ = -1;
+  reads_ = 0;
+}
+
 Model ModelReader::read(const fs::path& path) {
   const std::string ext = check_model_file(path);
   if (child_ > 0 && reads_ >= kReadsPerChild) stop();
-  if (child_ <= 0) {
-    auto [parent_end, child_end] = reader_sockets();
-    const pid_t child = ::fork();
-    if (child < 0) throw Error(ErrorKind::io, "fork: " + errno_text(errno));
-    if (child == 0) {
-      parent_end = OwnedFd();
-      serve_reads(child_end.get());
-    }
-    child_ = child;
-    socket_ = std::move(parent_end);
-  }
-  ++reads_;
+  // A child that died between two reads (the OOM killer, an operator's kill) died of no file:
+  // the file is read by a new one, not refused as the file that killed it.
+  int status = 0;
+  if (child_ > 0 && ::waitpid(child_, &status, WNOHANG) == child_) forget_child();
   const std::string name = path.string();
   std::string request(8, '\0');
   const std::uint64_t length = name.size();
   std::memcpy(request.data(), &length, 8);
   request += name;
+  if (child_ <= 0) start();
+  // A request the child never took (it died just before) is sent once more, to a new child.
+  if (!write_all(socket_.get(), request)) {
+    stop();
+    start();
+    if (!write_all(socket_.get(), request)) {
+      stop();
+      throw Error(ErrorKind::io, "cannot hand " + name + " to a model reader");
+    }
+  }
+  ++reads_;
   const auto deadline = read_deadline(path);
   std::string head;
-  bool answered = write_all(socket_.get(), request) &&
-                  read_until(socket_.get(), head, 9, deadline) && head.size() == 9;
+  bool answered = read_until(socket_.get(), head, 9, deadline) && head.size() == 9;
   std::string bytes;
   if (answered) {
     std::uint64_t size = 0;
@@ -514,15 +534,12 @@ Model ModelReader::read(const fs::path& path) {
   if (!answered) {
     // Dead (a crash in OpenMesh), hung or cut short: this child is done; the next read forks
     // another.
-    int status = 0;
     const bool hung = ::waitpid(child_, &status, WNOHANG) == 0;
     if (hung) {
       ::kill(child_, SIGKILL);
       reap(child_, status);
     }
-    socket_ = OwnedFd();
-    child_ = -1;
-    reads_ = 0;
+    forget_child();
     if (hung && std::chrono::steady_clock::now() >= deadline)
       refuse(path, "the reader did not finish (a damaged header?)");
     return accept_answer(path, ext, true, 0, {});

@@ -38,8 +38,9 @@ Model read_model(const std::filesystem::path& path);
 
 // read_model for a caller reading many files (the model_read fuzz target: a fork per file was
 // 25 ms of each of its executions): one child process reads them all, and a new one is forked
-// after a child crashed, hung or read kReadsPerChild files. The same checks and answers as
-// read_model. Not for use from several threads at once.
+// after a child crashed, hung or read kReadsPerChild files, and when one died between two reads
+// (its death then costs no file a refusal). The same checks and answers as read_model; Error(io)
+// when no child can be started. Not for use from several threads at once.
 class ModelReader {
  public:
   static constexpr int kReadsPerChild = 1000;  // bounds what a child's heap may gather
@@ -50,7 +51,9 @@ class ModelReader {
   Model read(const std::filesystem::path& path);
 
  private:
+  void start();
   void stop();
+  void forget_child();  // after the child was reaped
   pid_t child_ = -1;
   OwnedFd socket_;
   int reads_ = 0;

@@ -1,7 +1,10 @@
 // Model writers and readers on a hand-made two-triangle model: files, round trips, a quiet
 // stderr, and nothing left behind when a write fails.
 #include <gtest/gtest.h>
+#include <sys/types.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cstdio>
 #include <cstdlib>
@@ -158,6 +161,46 @@ TEST_F(ModelIo, AReaderOfManyFilesAnswersAsReadModelAndOutlivesItsChildsCrashes)
   EXPECT_EQ(test::thrown_kind([&] { reader.read(dir / "junk.om"); }, &msg), ErrorKind::bad_input);
   EXPECT_NE(msg.find("not a valid .om"), std::string::npos) << msg;
   for (int i = 0; i < 5; ++i) expect_good(dir / "good.ply");
+}
+
+// The processes this one has forked and not yet reaped (zombies included).
+std::vector<pid_t> children() {
+  std::vector<pid_t> out;
+  for (const auto& task : fs::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "children");
+    for (pid_t pid = 0; in >> pid;) out.push_back(pid);
+  }
+  return out;
+}
+
+// The state letter of /proc/<pid>/stat ('Z' for a zombie), or 0 when it is gone.
+char process_state(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(in, line);
+  const std::size_t close = line.rfind(')');
+  return close == std::string::npos || close + 2 >= line.size() ? 0 : line[close + 2];
+}
+
+// A reader child killed from outside while idle (the OOM killer, an operator) is no fault of the
+// next file: that file still reads, in a new child.
+TEST_F(ModelIo, AReaderWhoseChildWasKilledBetweenReadsReadsTheNextFile) {
+  write_model(model, dir, "good", "om", {});
+  ModelReader reader;
+  ASSERT_EQ(reader.read(dir / "good.om").n_faces(), 2u);
+  const std::vector<pid_t> kids = children();
+  ASSERT_EQ(kids.size(), 1u);
+  ASSERT_EQ(::kill(kids[0], SIGKILL), 0);
+  for (int i = 0; i < 500 && process_state(kids[0]) != 'Z'; ++i) ::usleep(10'000);
+  ASSERT_EQ(process_state(kids[0]), 'Z');
+  for (int i = 0; i < 3; ++i) {
+    const Model back = reader.read(dir / "good.om");
+    EXPECT_EQ(back.n_faces(), 2u);
+    EXPECT_EQ(back.point(back.vertex_handle(2)), model.point(model.vertex_handle(2)));
+  }
+  const std::vector<pid_t> now = children();
+  ASSERT_EQ(now.size(), 1u);  // the dead child reaped, one new one
+  EXPECT_NE(now[0], kids[0]);
 }
 
 TEST(ModelFormats, ListAndExtensions) {
