@@ -36,25 +36,42 @@ double predicted(const RimSample& r, double lx, double ly) {
   return std::max(0.0, r.nx * lx + r.ny * ly);
 }
 
+// The rim as the fits read it, a column per quantity: the grid search below fits ~500 lamps to
+// the same samples, and one pass over three plain arrays is what the compiler vectorises.
+struct RimColumns {
+  std::vector<double> nx, ny, s;
+  explicit RimColumns(const std::vector<RimSample>& rim) {
+    for (const RimSample& r : rim) {
+      nx.push_back(r.nx);
+      ny.push_back(r.ny);
+      s.push_back(r.s);
+    }
+  }
+};
+
 // For a lamp direction the ambient share has a closed form: S - p = a (1 - p) in least squares.
-Fit fit_at(const std::vector<RimSample>& rim, double tilt, double azimuth) {
+// With u = S - p and v = 1 - p the residual is u - a v, so one pass summing u u, u v and v v
+// gives the share and the error together.
+Fit fit_at(const RimColumns& rim, double tilt, double azimuth) {
   const double lx = std::sin(tilt) * std::cos(azimuth), ly = std::sin(tilt) * std::sin(azimuth);
-  double num = 0, den = 0;
-  for (const RimSample& r : rim) {
-    const double p = predicted(r, lx, ly);
-    num += (r.s - p) * (1 - p);
-    den += (1 - p) * (1 - p);
+  double uu = 0, uv = 0, vv = 0;
+  const std::size_t n = rim.s.size();
+  const double* nx = rim.nx.data();
+  const double* ny = rim.ny.data();
+  const double* s = rim.s.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double p = std::max(0.0, nx[i] * lx + ny[i] * ly);
+    const double u = s[i] - p, v = 1 - p;
+    uu += u * u;
+    uv += u * v;
+    vv += v * v;
   }
-  Fit f{tilt, azimuth, den > 0 ? std::clamp(num / den, 0.0, 0.9) : 0.0, 0};
-  for (const RimSample& r : rim) {
-    const double e = r.s - (f.ambient + (1 - f.ambient) * predicted(r, lx, ly));
-    f.error += e * e;
-  }
-  return f;
+  const double a = vv > 0 ? std::clamp(uv / vv, 0.0, 0.9) : 0.0;
+  return {tilt, azimuth, a, std::max(0.0, uu - 2 * a * uv + a * a * vv)};
 }
 
-Fit search(const std::vector<RimSample>& rim, double tilt_lo, double tilt_hi, double tilt_step,
-           double az_lo, double az_hi, double az_step) {
+Fit search(const RimColumns& rim, double tilt_lo, double tilt_hi, double tilt_step, double az_lo,
+           double az_hi, double az_step) {
   Fit best = fit_at(rim, 0, 0);
   for (double t = std::max(0.0, tilt_lo); t <= tilt_hi + 1e-9; t += tilt_step) {
     for (double a = az_lo; a < az_hi - 1e-9; a += az_step) {
@@ -65,8 +82,9 @@ Fit search(const std::vector<RimSample>& rim, double tilt_lo, double tilt_hi, do
   return best;
 }
 
-Fit search_all(const std::vector<RimSample>& rim) {
+Fit search_all(const std::vector<RimSample>& samples) {
   constexpr double deg = std::numbers::pi / 180;
+  const RimColumns rim(samples);
   const Fit coarse = search(rim, 0, 50 * deg, 5 * deg, 0, 360 * deg, 10 * deg);
   return search(rim, coarse.tilt - 5 * deg, coarse.tilt + 5 * deg, 1 * deg,
                 coarse.azimuth - 10 * deg, coarse.azimuth + 10 * deg, 2 * deg);
