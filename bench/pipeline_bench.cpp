@@ -65,7 +65,7 @@ void BM_Contour(benchmark::State& state) {
 }
 
 // The backdrop outline on the kiosk camera's picture of the scene (border fit, classification,
-// clean-up, components).
+// clean-up, components, the edge at half coverage).
 void BM_BackdropContour(benchmark::State& state) {
   const int height = static_cast<int>(state.range(0));
   static const cv::Mat vga =
@@ -78,7 +78,7 @@ void BM_BackdropContour(benchmark::State& state) {
   p.max_objects = 0;
   for (auto _ : state) {
     const BackdropModel model = backdrop_from_border(image);
-    benchmark::DoNotOptimize(outline_from_mask(backdrop_mask(image, model, p), p));
+    benchmark::DoNotOptimize(backdrop_outline(image, model, p));
   }
 }
 

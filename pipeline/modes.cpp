@@ -20,7 +20,7 @@ namespace {
 
 // reconstruct() resolves params.intensity to "value" or "gray" before the stages run.
 void intensity_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
-  r.pixels = sample_pixels(r.outline.mask, r.mesh.points);
+  r.pixels = sample_pixels(pixels_read(r.outline), r.mesh.points);
   r.color = sample_colors(bgr, r.pixels);
   r.level = sample_levels(bgr, r.pixels, parse_intensity(params.intensity), params.depth_scale);
   r.depth = r.level;
@@ -34,7 +34,7 @@ void paper_intensity_stage(const cv::Mat& bgr, const Params& params, Reconstruct
   if (params.level_patch <= 0) return;
   std::vector<char> interior = boundary_vertices(r.mesh);
   for (auto& v : interior) v = !v;
-  r.level = sample_levels_median(bgr, r.outline.mask, r.pixels, interior,
+  r.level = sample_levels_median(bgr, pixels_read(r.outline), r.pixels, interior,
                                  parse_intensity(params.intensity), params.depth_scale,
                                  params.level_patch);
   r.depth = r.level;
@@ -45,8 +45,8 @@ void flat_regions_stage(const cv::Mat&, const Params& params, Reconstruction& r)
 }
 
 void cutting_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
-  r.clusters =
-      cluster_colors(bgr, r.outline.mask, r.color, params, parse_intensity(params.intensity));
+  r.clusters = cluster_colors(bgr, pixels_read(r.outline), r.color, params,
+                              parse_intensity(params.intensity));
   const int brightest = r.clusters.brightest();
   // Delta is measured on the depths as the earlier stages left them (after the flat-region
   // search), the order of Section IV-D.
@@ -67,14 +67,14 @@ void median_smooth_stage(const cv::Mat&, const Params& params, Reconstruction& r
 void tsai_shah_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
   cv::Mat v = value_image(bgr);
   double top = 0;
-  cv::minMaxLoc(v, nullptr, &top, nullptr, nullptr, r.outline.mask);
+  cv::minMaxLoc(v, nullptr, &top, nullptr, nullptr, pixels_read(r.outline));
   if (top > 0) v /= top;
-  const cv::Mat z = tsai_shah(v, r.outline.mask, params.sfs_iterations);
+  const cv::Mat z = tsai_shah(v, pixels_read(r.outline), params.sfs_iterations);
   for (std::size_t i = 0; i < r.pixels.size(); ++i) r.depth[i] = z.at<float>(r.pixels[i]);
 }
 
 void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
-  const ShadingDepth sfs = color_sfs(bgr, r.outline.mask, params, r.backdrop_light);
+  const ShadingDepth sfs = color_sfs(bgr, pixels_read(r.outline), params, r.backdrop_light);
   if (sfs.light.samples > 0) {
     r.light = sfs.light.direction;
     r.ambient = sfs.light.ambient;
@@ -102,8 +102,8 @@ void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
 
 // The silhouette prior alone: the baseline a shading mode must beat on self-occluding bodies.
 void inflation_stage(const cv::Mat&, const Params&, Reconstruction& r) {
-  const cv::Mat inside_by = distance_inside(r.outline.mask);
-  const cv::Mat z = inflation(r.outline.mask, inside_by);
+  const cv::Mat inside_by = distance_inside(pixels_read(r.outline));
+  const cv::Mat z = inflation(pixels_read(r.outline), inside_by);
   for (std::size_t i = 0; i < r.pixels.size(); ++i) r.depth[i] = z.at<float>(r.pixels[i]);
 }
 

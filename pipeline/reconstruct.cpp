@@ -75,7 +75,7 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
     const BackdropModel backdrop = background.empty()
                                        ? backdrop_from_border(bgr)
                                        : backdrop_from_reference(as_bgr8(background), bgr);
-    r.outline = outline_from_mask(backdrop_mask(bgr, backdrop, effective), effective);
+    r.outline = backdrop_outline(bgr, backdrop, effective);
     r.backdrop_light = backdrop.brightness;
   } else {
     r.outline = find_outline(bgr, effective);

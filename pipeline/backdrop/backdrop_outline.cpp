@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 #include <vector>
 
 #include "base/order_statistics.hpp"
+#include "pipeline/backdrop/half_coverage.hpp"
 
 namespace shadescan {
 namespace {
@@ -155,6 +157,13 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
     }
   }
   return mask;
+}
+
+Outline backdrop_outline(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params) {
+  Outline by_colour = outline_from_mask(backdrop_mask(bgr, backdrop, params), params);
+  Outline out = outline_from_mask(at_half_coverage(bgr, by_colour.mask), params);
+  out.read_mask = std::move(by_colour.mask);
+  return out;
 }
 
 }  // namespace shadescan

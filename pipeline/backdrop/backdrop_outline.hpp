@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/backdrop/backdrop_model.hpp"
+#include "pipeline/paper/outline.hpp"
 #include "pipeline/params.hpp"
 
 namespace shadescan {
@@ -23,5 +24,10 @@ cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop);
 // the backdrop's colour painted on the object), and components smaller than min_object_area of
 // the frame dropped. A hole showing the lit backdrop is kept.
 cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params);
+
+// The stage: backdrop_mask's objects (outline_from_mask), their edge then placed where they
+// cover half a pixel (at_half_coverage) for the footprint and the mesh; the colour test's pixels
+// are kept as read_mask, what the depth stages read.
+Outline backdrop_outline(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params);
 
 }  // namespace shadescan

@@ -19,7 +19,16 @@ struct Component {
 struct Outline {
   cv::Mat mask;                       // CV_8U, 255 = object (the kept components only)
   std::vector<Component> components;  // largest first, at most params.max_objects (0: all)
+  // The pixels the depth stages read where they are not `mask`'s: the backdrop outline's colour
+  // test, whose edge at_half_coverage moved by up to a pixel for the footprint (the depth
+  // stages' constants were chosen on the colour test's edge). Empty: mask.
+  cv::Mat read_mask;
 };
+
+// The object's pixels as the depth stages read them.
+inline const cv::Mat& pixels_read(const Outline& outline) {
+  return outline.read_mask.empty() ? outline.mask : outline.read_mask;
+}
 
 // What the record and --json list of each object: its area and its bounding box in the frame.
 struct ObjectSummary {
