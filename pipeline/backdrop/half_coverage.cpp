@@ -7,8 +7,9 @@ namespace shadescan {
 namespace {
 
 // Least distance between the two sides' colours, in 8-bit levels (Euclidean over B, G, R), for
-// the share to mean something: sensor noise of ~2.5 levels a channel moves one pixel's share by
-// about 4.3 / that distance.
+// the share to be read at all: sensor noise of ~2.5 levels a channel moves one pixel's share by
+// about 4.3 / that distance, 0.36 here, so that a pixel nearer the object's colour or the
+// backdrop's than that is still decided by its colour, not by its noise.
 constexpr float kLeastContrast = 12.0f;
 constexpr int kReach = 2;  // the window's half-width: the sides' means are read within it
 
