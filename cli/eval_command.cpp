@@ -1,6 +1,6 @@
 // shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--capture clean|kiosk|both]
-//                [--kiosk-variant N]
-//                [--set K=V]... [--renders]
+//                [--kiosk-variant N] [--kiosk-off PART,...]
+//                [--set K=V]... [--renders] [--pictures] [--footprints]
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +13,7 @@
 #include "base/text.hpp"
 #include "commands.hpp"
 #include "eval/chart.hpp"
+#include "eval/footprint.hpp"
 #include "eval/report.hpp"
 #include "eval/runner.hpp"
 #include "eval/scanned.hpp"
@@ -21,6 +22,7 @@
 #include "pipeline/modes.hpp"
 #include "render/render.hpp"
 #include "size_option.hpp"
+#include "synth/capture.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan::cli {
@@ -37,9 +39,11 @@ struct EvalArgs {
   int jpeg = 0;
   std::string capture = "both";
   int kiosk_variant = 0;
+  std::vector<std::string> kiosk_off;
   std::vector<std::string> sets;
   bool renders = false;
   bool pictures = false;
+  bool footprints = false;
   std::vector<std::string> views{"front", "side"};
 };
 
@@ -65,6 +69,7 @@ void run(const EvalArgs& args) {
                 "--capture takes clean, kiosk or both, got '" + args.capture + "'");
   }
   options.kiosk_variant = args.kiosk_variant;
+  options.kiosk_off = args.kiosk_off;
   for (const auto& kv : args.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -77,10 +82,16 @@ void run(const EvalArgs& args) {
   eval::check_names(options);  // a typo costs no directory and no work
   const fs::path out(args.out);
   make_dir(out);
-  if (args.renders) {
-    make_dir(out / "renders");
+  if (args.renders || args.footprints) {
+    if (args.renders) make_dir(out / "renders");
+    if (args.footprints) make_dir(out / "footprints");
     options.on_result = [&](const synth::Scene& scene, const std::string& mode,
                             const Reconstruction& r) {
+      if (args.footprints) {
+        write_png(out / "footprints" / (scene.name + "-" + mode + ".png"),
+                  eval::footprint_picture(r, scene.mask));
+      }
+      if (!args.renders) return;
       const Model model = build_model(r);
       for (std::size_t i = 0; i < views.size(); ++i) {
         write_png(out / "renders" / (scene.name + "-" + mode + "-" + args.views[i] + ".png"),
@@ -150,12 +161,20 @@ void add_eval_command(CLI::App& app) {
                   "benchmark's, on which the pipeline was tuned; 1, 2, ... are held out")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
+  cmd->add_option("--kiosk-off", args->kiosk_off,
+                  "parts of every kiosk capture switched off, to see what each costs: " +
+                      join(synth::kiosk_part_names()) + " (comma-separated)")
+      ->delimiter(',');
   cmd->add_option("--set", args->sets, "a pipeline parameter KEY=VALUE for every run (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--renders", args->renders, "save a picture of every model in DIR/renders/");
   cmd->add_flag("--pictures", args->pictures,
                 "save every picture the modes are given in DIR/pictures/ (<scene>[-kiosk].png)");
+  cmd->add_flag(
+      "--footprints", args->footprints,
+      "save where every model's footprint errs in DIR/footprints/ (<scene>[-kiosk]-<mode>.png: "
+      "grey both, red the model's only, blue the truth's only)");
   cmd->add_option("--views", args->views, "views of --renders: front, side, iso (comma-separated)")
       ->delimiter(',')
       ->capture_default_str();

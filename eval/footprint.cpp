@@ -25,4 +25,14 @@ double footprint_iou(const Reconstruction& r, const cv::Mat& truth_mask) {
   return either == 0 ? 1.0 : both / either;
 }
 
+cv::Mat footprint_picture(const Reconstruction& r, const cv::Mat& truth_mask) {
+  CV_Assert(truth_mask.type() == CV_8U && truth_mask.size() == r.image_size);
+  const cv::Mat model = footprint(r);
+  cv::Mat out(r.image_size, CV_8UC3, cv::Scalar(255, 255, 255));
+  out.setTo(cv::Scalar(160, 160, 160), model & truth_mask);
+  out.setTo(cv::Scalar(0, 0, 230), model & ~truth_mask);
+  out.setTo(cv::Scalar(230, 0, 0), ~model & truth_mask);
+  return out;
+}
+
 }  // namespace shadescan::eval

@@ -16,4 +16,9 @@ cv::Mat footprint(const Reconstruction& r);
 // empty.
 double footprint_iou(const Reconstruction& r, const cv::Mat& truth_mask);
 
+// Where the footprint errs, to look at (CV_8UC3): white backdrop, grey where both cover, red
+// where only the model does (a shadow or halo taken for object), blue where only the truth does
+// (a part missed).
+cv::Mat footprint_picture(const Reconstruction& r, const cv::Mat& truth_mask);
+
 }  // namespace shadescan::eval

@@ -66,6 +66,7 @@ void check_names(const EvalOptions& options) {
     if (c != "clean" && c != "kiosk")
       throw Error(ErrorKind::usage, "unknown capture '" + c + "' (known: clean, kiosk)");
   }
+  (void)synth::without(synth::KioskCapture{}, options.kiosk_off);  // names an unknown part
   synth::SceneOptions probe;
   probe.size = options.size;
   probe.noise_sigma = options.noise_sigma;
@@ -90,7 +91,8 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
   for (const auto& name : scenes) {
     const synth::Scene clean = make_any_scene(name, scene_options);
     for (const auto& capture : options.captures) {
-      const synth::KioskCapture kiosk = synth::kiosk_for(name, options.kiosk_variant);
+      const synth::KioskCapture kiosk =
+          synth::without(synth::kiosk_for(name, options.kiosk_variant), options.kiosk_off);
       synth::Scene scene = capture == "kiosk" ? synth::kiosk_capture(clean, kiosk) : clean;
       const cv::Vec3d lamp = capture == "kiosk" ? synth::lamp_direction(kiosk) : cv::Vec3d(0, 0, 1);
       if (capture != "clean")

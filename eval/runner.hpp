@@ -38,6 +38,7 @@ struct EvalOptions {
   // synth::kiosk_for(scene)), or both, each a row of its own.
   std::vector<std::string> captures{"clean"};
   int kiosk_variant = 0;  // synth::kiosk_for's variant: 0 the benchmark's, others held out
+  std::vector<std::string> kiosk_off;  // synth::kiosk_part_names() switched off in every kiosk
   Params params;  // every run starts from these; mode (and max_objects, see run_eval) per run
   // Called with each picture before its modes run, e.g. to save it.
   std::function<void(const synth::Scene&)> on_scene;

@@ -7,6 +7,7 @@
 
 #include "base/error.hpp"
 #include "base/hash.hpp"
+#include "base/text.hpp"
 #include "synth/surface.hpp"
 
 namespace shadescan::synth {
@@ -92,6 +93,42 @@ KioskCapture kiosk_for(const std::string& scene_name, int variant) {
   k.falloff = rng.uniform(0.12, 0.30);
   k.vignetting = rng.uniform(0.10, 0.25);
   k.seed = seed;
+  return k;
+}
+
+const std::vector<std::string>& kiosk_part_names() {
+  static const std::vector<std::string> names = {"tilt",     "ambient", "contact",
+                                                 "specular", "falloff", "vignetting",
+                                                 "texture",  "noise",   "jpeg"};
+  return names;
+}
+
+KioskCapture without(KioskCapture k, const std::vector<std::string>& parts) {
+  for (const std::string& part : parts) {
+    if (part == "tilt") {
+      k.lamp_tilt_deg = 0;
+    } else if (part == "ambient") {
+      k.ambient = 0;
+      k.contact = 0;  // the share of the ambient an object's foot hides: none left to hide
+    } else if (part == "contact") {
+      k.contact = 0;
+    } else if (part == "specular") {
+      k.specular = 0;
+    } else if (part == "falloff") {
+      k.falloff = 0;
+    } else if (part == "vignetting") {
+      k.vignetting = 0;
+    } else if (part == "texture") {
+      k.texture = 0;
+    } else if (part == "noise") {
+      k.noise_sigma = 0;
+    } else if (part == "jpeg") {
+      k.jpeg_quality = 0;
+    } else {
+      throw Error(ErrorKind::usage,
+                  "unknown kiosk part '" + part + "' (known: " + join(kiosk_part_names()) + ")");
+    }
+  }
   return k;
 }
 

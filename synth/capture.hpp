@@ -48,6 +48,14 @@ cv::Vec3d paper_colour(const std::string& name);
 // of everything (paper, lamp, fall-off, noise) for the same scene: captures nothing was tuned on.
 KioskCapture kiosk_for(const std::string& scene_name, int variant = 0);
 
+// The parts of a kiosk capture that can be switched off one by one, to see what each costs a
+// mode: "tilt" (the lamp at the camera), "ambient" (with "contact", the backdrop's darkening at
+// an object's foot), "contact", "specular", "falloff", "vignetting", "texture", "noise", "jpeg".
+const std::vector<std::string>& kiosk_part_names();
+
+// k with each named part switched off (its amount 0). Throws Error(usage) naming an unknown part.
+KioskCapture without(KioskCapture k, const std::vector<std::string>& parts);
+
 // The unit vector towards the lamp (x right, y down, z towards the camera), as the pipeline
 // reports its estimate (Reconstruction::light).
 cv::Vec3d lamp_direction(const KioskCapture& k);

@@ -70,6 +70,35 @@ TEST(EvalCli, OneCaptureAloneGivesItsRowsOnly) {
   EXPECT_NE(r.out.find("| scene | value |"), std::string::npos) << r.out;
 }
 
+TEST(EvalCli, KioskPartsSwitchedOffAndFootprintPictures) {
+  TempDir dir;
+  const auto out = dir / "results";
+  auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"eval",       "--scenes",    "sphere-plate", "--modes",
+                                  "inflation",  "--capture",   "kiosk",        "--out",
+                                  out.string(), "--footprints"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_shadescan(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return test::read_file(out / "eval.csv");
+  };
+  const std::string full = run({});
+  const cv::Mat picture =
+      cv::imread((out / "footprints" / "sphere-plate-kiosk-inflation.png").string());
+  ASSERT_EQ(picture.size(), cv::Size(640, 480));
+  // Mostly grey (the footprint and the truth agree), the rest white backdrop, red or blue.
+  cv::Mat grey;
+  cv::inRange(picture, cv::Scalar(160, 160, 160), cv::Scalar(160, 160, 160), grey);
+  EXPECT_GT(cv::countNonZero(grey), 10000);
+  // Every part off is another picture, so other figures; a row all the same.
+  const std::string plain = run({"--kiosk-off", "tilt,ambient,noise,jpeg,falloff"});
+  EXPECT_NE(plain, full);
+  EXPECT_NE(plain.find("sphere-plate,inflation,"), std::string::npos) << plain;
+  EXPECT_EQ(run_shadescan({"eval", "--kiosk-off", "fog", "--out", (dir / "x").string()}).exit_code,
+            2);
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
 TEST(EvalCli, UnknownSceneOrModeIsUsageAndWritesNothing) {
   TempDir dir;
   const auto out = dir / "results";

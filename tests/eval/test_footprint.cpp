@@ -39,6 +39,24 @@ TEST(Footprint, IouOfAHalfOverlap) {
   EXPECT_DOUBLE_EQ(footprint_iou(nothing, cv::Mat::zeros(48, 64, CV_8U)), 1.0);
 }
 
+TEST(Footprint, PictureShowsWhereEachSideErrs) {
+  cv::Mat truth = cv::Mat::zeros(48, 64, CV_8U);
+  truth(cv::Rect(20, 10, 20, 20)).setTo(255);
+  const cv::Mat picture = footprint_picture(square(), truth);
+  ASSERT_EQ(picture.type(), CV_8UC3);
+  auto count = [&](cv::Vec3b colour) {
+    int n = 0;
+    picture.forEach<cv::Vec3b>([&](const cv::Vec3b& p, const int*) { n += p == colour; });
+    return n;
+  };
+  EXPECT_EQ(count({160, 160, 160}), 200);  // both
+  EXPECT_EQ(count({0, 0, 230}), 200);      // red: the model's only (x 10..19)
+  EXPECT_EQ(count({230, 0, 0}), 200);      // blue: the truth's only (x 30..39)
+  EXPECT_EQ(count({255, 255, 255}), 64 * 48 - 600);
+  EXPECT_EQ(picture.at<cv::Vec3b>(15, 12), cv::Vec3b(0, 0, 230));
+  EXPECT_EQ(picture.at<cv::Vec3b>(15, 35), cv::Vec3b(230, 0, 0));
+}
+
 TEST(EvalCapture, KioskRowsBesideCleanRowsWithTheirIou) {
   EvalOptions options;
   options.scenes = {"sphere-plate"};

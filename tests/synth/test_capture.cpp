@@ -28,6 +28,42 @@ KioskCapture noiseless() {
   return k;
 }
 
+// The number of distinct colours among the backdrop's pixels.
+std::size_t backdrop_colours(const Scene& s) {
+  std::set<int> colours;
+  for (int y = 0; y < s.image.rows; ++y)
+    for (int x = 0; x < s.image.cols; ++x)
+      if (s.mask.at<unsigned char>(y, x) == 0) {
+        const cv::Vec3b p = s.image.at<cv::Vec3b>(y, x);
+        colours.insert(p[0] << 16 | p[1] << 8 | p[2]);
+      }
+  return colours.size();
+}
+
+TEST(KioskCapture, EveryPartSwitchedOffLeavesAPlainBackdrop) {
+  const Scene clean = make_scene("sphere-plate");
+  const KioskCapture k = kiosk_for("sphere-plate");
+  const KioskCapture off = without(k, kiosk_part_names());
+  EXPECT_EQ(off.lamp_tilt_deg, 0);
+  EXPECT_EQ(off.ambient, 0);
+  EXPECT_EQ(off.contact, 0);
+  EXPECT_EQ(off.noise_sigma, 0);
+  EXPECT_EQ(off.jpeg_quality, 0);
+  EXPECT_EQ(off.paper, k.paper);  // the paper's colour is not a part: it stays
+  // No shadow, fall-off, vignetting, texture, noise or JPEG: one colour, the paper's, all over.
+  EXPECT_EQ(backdrop_colours(kiosk_capture(clean, off)), 1u);
+  EXPECT_GT(backdrop_colours(kiosk_capture(clean, k)), 1000u);
+  // One part back on is seen on the backdrop: the lamp's tilt casts the plate's shadow on it.
+  std::vector<std::string> all_but_tilt;
+  for (const auto& part : kiosk_part_names())
+    if (part != "tilt") all_but_tilt.push_back(part);
+  EXPECT_GT(backdrop_colours(kiosk_capture(clean, without(k, all_but_tilt))), 1u);
+  // Switching off "ambient" takes the contact darkening with it; "contact" alone leaves ambient.
+  EXPECT_EQ(without(k, {"ambient"}).contact, 0);
+  EXPECT_EQ(without(k, {"contact"}).ambient, k.ambient);
+  EXPECT_THROW(without(k, {"noise", "fog"}), Error);
+}
+
 TEST(KioskCapture, TheTruthIsTheCleanScenes) {
   const Scene clean = make_scene("two-objects");
   const Scene kiosk = kiosk_capture(clean, kiosk_for("two-objects"));
@@ -108,10 +144,11 @@ TEST(KioskCapture, AmountsOutsideTheirRangeAreUsageErrors) {
   for (auto change : std::initializer_list<void (*)(KioskCapture&)>{
            [](KioskCapture& k) { k.lamp_tilt_deg = 30; },
            [](KioskCapture& k) { k.lamp_tilt_deg = NAN; },
-           [](KioskCapture& k) { k.ambient = -0.1; },
-           [](KioskCapture& k) { k.falloff = 1; },
+           [](KioskCapture& k) { k.ambient = -0.1; }, [](KioskCapture& k) { k.falloff = 1; },
            [](KioskCapture& k) { k.jpeg_quality = 101; },
-           [](KioskCapture& k) { k.paper = {0, 0.5, 0.5}; },
+           [](KioskCapture& k) {
+             k.paper = {0, 0.5, 0.5};
+           },
            [](KioskCapture& k) { k.noise_sigma = INFINITY; }}) {
     KioskCapture k;
     change(k);
