@@ -7,23 +7,13 @@
 #include <vector>
 
 #include "base/order_statistics.hpp"
+#include "pipeline/backdrop/colour_test.hpp"
 #include "pipeline/backdrop/half_coverage.hpp"
+#include "pipeline/backdrop/rim_bands.hpp"
 
 namespace shadescan {
 namespace {
 
-// Least chromaticity distance that makes a pixel object, however clean the backdrop measured:
-// a backdrop is never one colour to better than this.
-constexpr float chroma_floor = 0.010f;
-// Brighter than the backdrop by this share (plus noise): a white object on grey paper.
-constexpr float brighter = 0.10f;
-// Darker than this share of the backdrop: deeper than a shadow with any ambient light.
-constexpr float darkest_shadow = 0.12f;
-// Darker than this share of the backdrop and of its colour: a shadow, or a patch of the
-// backdrop's colour on the object, shaded. Backdrop, except inside a hole that is mostly such.
-constexpr float uncertain_below = 0.9f;
-// A single pixel's chromaticity spreads about this much more than the 3x3 mean's.
-constexpr float edge_spread = 2.0f;
 // Of the darker pixels in a hole, the median share of the backdrop's brightness at least this:
 // a face's shading (a patch of the backdrop's colour painted on the object, S = cos of a slope
 // under ~50 deg). Darker is a shadow: the backdrop seen through the hole, in the object's own
@@ -46,55 +36,31 @@ float median_ratio(const cv::Mat& bgr, const cv::Mat& brightness, const cv::Mat&
   return median_in_place(ratio);
 }
 
-}  // namespace
-
-namespace {
-
-// One pixel against the backdrop at its place: 255 object, 128 darker but of the backdrop's
-// colour, 0 backdrop. `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border
-// was measured on). Written without divisions, on the sum S = B + G + R: the chromaticity test
-// |(B, G) / S - ref| > tolerance is |(B, G) - ref S| > tolerance S.
-unsigned char classify(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
-                       const BackdropModel& backdrop, float spread) {
-  const float noise = std::max(1.0f, backdrop.noise);
-  const float sum = float(p[0]) + p[1] + p[2];
-  const float lit = 3 * expected;  // the backdrop's sum here
-  if (sum < darkest_shadow * lit || sum > lit * (1 + brighter) + 9 * noise) return 255;
-  // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
-  // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
-  // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
-  const float scaled =
-      spread * std::max(chroma_floor, 4 * backdrop.chroma_noise) * std::max(sum, lit);
-  const float db = p[0] - ref[0] * sum, dg = p[1] - ref[1] * sum;
-  if (db * db + dg * dg > scaled * scaled) return 255;
-  return sum < uncertain_below * lit ? 128 : 0;
-}
-
-cv::Vec2f reference_at(const BackdropModel& backdrop, int row, int col) {
-  return backdrop.chroma_map.empty() ? backdrop.chroma
-                                     : backdrop.chroma_map.at<cv::Vec2f>(row, col);
-}
-
-}  // namespace
-
-cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop) {
-  CV_Assert(bgr.type() == CV_8UC3 && backdrop.brightness.size() == bgr.size());
-  // A 3x3 mean first: sensor noise and JPEG blocks would otherwise decide single pixels.
+// The 3x3 mean the colour test reads: sensor noise and JPEG blocks would otherwise decide
+// single pixels.
+cv::Mat three_by_three_mean(const cv::Mat& bgr) {
   cv::Mat smooth;
   cv::blur(bgr, smooth, {3, 3});
+  return smooth;
+}
+
+cv::Mat object_pixels_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop) {
+  CV_Assert(bgr.type() == CV_8UC3 && backdrop.brightness.size() == bgr.size());
   cv::Mat out(bgr.size(), CV_8U);
   for (int row = 0; row < bgr.rows; ++row) {
     const auto* p = smooth.ptr<cv::Vec3b>(row);
     const auto* expected = backdrop.brightness.ptr<float>(row);
     auto* o = out.ptr<unsigned char>(row);
     for (int col = 0; col < bgr.cols; ++col)
-      o[col] = classify(p[col], expected[col], reference_at(backdrop, row, col), backdrop, 1);
+      o[col] =
+          colour_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col), backdrop, 1);
   }
   return out;
 }
 
-cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params) {
-  const cv::Mat pixels = object_pixels(bgr, backdrop);
+cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop,
+                         const Params& params) {
+  const cv::Mat pixels = object_pixels_of(bgr, smooth, backdrop);
   cv::Mat mask = pixels == 255;
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
@@ -137,8 +103,8 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
     auto* m = mask.ptr<unsigned char>(row);
     for (int col = 0; col < mask.cols; ++col) {
       if (!m[col] || in[col]) continue;
-      if (classify(p[col], expected[col], reference_at(backdrop, row, col), backdrop,
-                   edge_spread) != 255)
+      if (colour_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col), backdrop,
+                      edge_spread) != 255)
         m[col] = 0;
     }
   }
@@ -159,9 +125,21 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
   return mask;
 }
 
+}  // namespace
+
+cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop) {
+  return object_pixels_of(bgr, three_by_three_mean(bgr), backdrop);
+}
+
+cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params) {
+  return backdrop_mask_of(bgr, three_by_three_mean(bgr), backdrop, params);
+}
+
 Outline backdrop_outline(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params) {
-  Outline by_colour = outline_from_mask(backdrop_mask(bgr, backdrop, params), params);
-  Outline out = outline_from_mask(at_half_coverage(bgr, by_colour.mask), params);
+  const cv::Mat smooth = three_by_three_mean(bgr);
+  Outline by_colour = outline_from_mask(backdrop_mask_of(bgr, smooth, backdrop, params), params);
+  Outline out = outline_from_mask(
+      at_half_coverage(bgr, with_rim_bands(by_colour.mask, bgr, smooth, backdrop)), params);
   out.read_mask = std::move(by_colour.mask);
   return out;
 }

@@ -1,0 +1,66 @@
+#pragma once
+// The backdrop outline's test of one pixel (its 3x3 mean) against the backdrop at its place:
+// object where its chromaticity is away from the backdrop's by more than the paper's tint and
+// the noise explain, or it is clearly brighter than the backdrop (a white object on grey paper),
+// or darker than any shadow (a black object). Inline: it runs on every pixel of every frame.
+
+#include <algorithm>
+#include <opencv2/core.hpp>
+
+#include "pipeline/backdrop/backdrop_model.hpp"
+
+namespace shadescan {
+
+// Least chromaticity distance that makes a pixel object, however clean the backdrop measured:
+// a backdrop is never one colour to better than this.
+inline constexpr float chroma_floor = 0.010f;
+// Brighter than the backdrop by this share (plus noise): a white object on grey paper.
+inline constexpr float brighter = 0.10f;
+// Darker than this share of the backdrop: deeper than a shadow with any ambient light.
+inline constexpr float darkest_shadow = 0.12f;
+// Darker than this share of the backdrop and of its colour: a shadow, or a patch of the
+// backdrop's colour on the object, shaded. Backdrop, except inside a hole that is mostly such.
+inline constexpr float uncertain_below = 0.9f;
+// A single pixel's chromaticity spreads about this much more than the 3x3 mean's.
+inline constexpr float edge_spread = 2.0f;
+
+inline constexpr unsigned char test_object = 255, test_dim = 128, test_backdrop = 0;
+
+// What the chroma floor is a share of. `lit`, the frame's test: the lit backdrop's sum, so that a
+// shadow keeps the tolerance the lit paper has (its chromaticity errs by more than the lit
+// border shows: 8-bit rounding and JPEG's colour are errors of so many levels). `pixel`: the
+// pixel's own sum, the floor as the paper's tint alone, which finds a dark rim of a paint close
+// to the paper's colour and, in the dark of a cast shadow, noise too.
+enum class ChromaFloor { lit, pixel };
+
+// 255 object, 128 darker than the backdrop but of its colour, 0 backdrop. `p` is the 3x3 mean,
+// `expected` the backdrop's brightness here (mean of B, G, R), `ref` its chromaticity here.
+// `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border was measured on).
+// Written without divisions, on the sum S = B + G + R: the chromaticity test
+// |(B, G) / S - ref| > tolerance is |(B, G) - ref S| > tolerance S.
+inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
+                                 const BackdropModel& backdrop, float spread,
+                                 ChromaFloor floor = ChromaFloor::lit) {
+  const float noise = std::max(1.0f, backdrop.noise);
+  const float sum = float(p[0]) + p[1] + p[2];
+  const float lit = 3 * expected;  // the backdrop's sum here
+  if (sum < darkest_shadow * lit || sum > lit * (1 + brighter) + 9 * noise) return test_object;
+  // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
+  // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
+  // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
+  const float noisy = 4 * backdrop.chroma_noise * std::max(sum, lit);
+  const float scaled =
+      spread * (floor == ChromaFloor::lit ? std::max(chroma_floor * std::max(sum, lit), noisy)
+                                          : std::max(chroma_floor * sum, noisy));
+  const float db = p[0] - ref[0] * sum, dg = p[1] - ref[1] * sum;
+  if (db * db + dg * dg > scaled * scaled) return test_object;
+  return sum < uncertain_below * lit ? test_dim : test_backdrop;
+}
+
+// The backdrop's chromaticity at (row, col): one for the frame, or the reference frame's own.
+inline cv::Vec2f backdrop_chroma_at(const BackdropModel& backdrop, int row, int col) {
+  return backdrop.chroma_map.empty() ? backdrop.chroma
+                                     : backdrop.chroma_map.at<cv::Vec2f>(row, col);
+}
+
+}  // namespace shadescan

@@ -1,0 +1,124 @@
+#include "pipeline/backdrop/rim_bands.hpp"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "pipeline/backdrop/colour_test.hpp"
+
+namespace shadescan {
+namespace {
+
+// How far a rim's darkness reaches past the colour test's edge: 3-5 px on the clean renders.
+constexpr int rim_reach = 6;
+// A silhouette's step onto the paper, as a share of the lit backdrop. A penumbra of a few px
+// climbs at most ~0.2 of it over the same 2-3 px (a Gaussian edge of sigma 3 px from a quarter
+// of the lit paper: 0.2), an antialiased silhouette from a dark rim 0.5 or more.
+constexpr float sharp_step = 0.3f;
+// The paper beyond the step: lit, not the inside of a shadow.
+constexpr float lit_paper = 0.85f;
+// The share of a band's outer edge that must be such a step.
+constexpr double sharp_share = 0.7;
+
+float sum_at(const cv::Mat& bgr, int row, int col) {
+  const cv::Vec3b& p = bgr.at<cv::Vec3b>(row, col);
+  return float(p[0]) + p[1] + p[2];
+}
+
+// Pixel states of the search.
+constexpr unsigned char unseen = 0, looked_at = 1, in_band = 2;
+
+}  // namespace
+
+cv::Mat with_rim_bands(const cv::Mat& mask, const cv::Mat& bgr, const cv::Mat& smooth,
+                       const BackdropModel& backdrop) {
+  CV_Assert(mask.type() == CV_8U && bgr.type() == CV_8UC3 && smooth.type() == CV_8UC3 &&
+            mask.size() == bgr.size() && smooth.size() == bgr.size());
+  const int w = bgr.cols, h = bgr.rows;
+  // Only the pixels near the mask are ever looked at: a breadth-first search from its edge
+  // through the pixels the colour test with the pixel's own floor calls object, rim_reach steps.
+  cv::Mat state = cv::Mat::zeros(bgr.size(), CV_8U);
+  std::vector<cv::Point> layer, next, band;
+  auto visit = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return;
+    unsigned char& s = state.at<unsigned char>(y, x);
+    if (s != unseen || mask.at<unsigned char>(y, x) != 0) return;
+    s = looked_at;
+    if (colour_test(smooth.at<cv::Vec3b>(y, x), backdrop.brightness.at<float>(y, x),
+                    backdrop_chroma_at(backdrop, y, x), backdrop, 1,
+                    ChromaFloor::pixel) != test_object)
+      return;
+    s = in_band;
+    next.emplace_back(x, y);
+  };
+  for (int y = 0; y < h; ++y) {
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* up = y > 0 ? mask.ptr<unsigned char>(y - 1) : nullptr;
+    const auto* down = y + 1 < h ? mask.ptr<unsigned char>(y + 1) : nullptr;
+    for (int x = 0; x < w; ++x) {
+      // An outside pixel next to the mask is the search's first step.
+      if (m[x] != 0) continue;
+      if ((x > 0 && m[x - 1] != 0) || (x + 1 < w && m[x + 1] != 0) || (up && up[x] != 0) ||
+          (down && down[x] != 0))
+        visit(x, y);
+    }
+  }
+  for (int step = 1; !next.empty(); ++step) {
+    layer.swap(next);
+    next.clear();
+    band.insert(band.end(), layer.begin(), layer.end());
+    if (step == rim_reach) break;
+    for (const cv::Point& p : layer) {
+      visit(p.x - 1, p.y);
+      visit(p.x + 1, p.y);
+      visit(p.x, p.y - 1);
+      visit(p.x, p.y + 1);
+    }
+  }
+  if (band.empty()) return mask;
+  // Each band pixel's outer edge: how many of its sides face the outside, and how many of
+  // those are a silhouette's sharp step.
+  // Counted in the band's bounding box only, widened by the window below.
+  const int window = 4 * rim_reach + 1;
+  cv::Rect box = cv::boundingRect(band);
+  box = cv::Rect(box.x - window / 2, box.y - window / 2, box.width + window, box.height + window) &
+        cv::Rect(0, 0, w, h);
+  cv::Mat edge = cv::Mat::zeros(box.size(), CV_8U), sharp = edge.clone();
+  const cv::Point origin = box.tl();
+  for (const cv::Point& p : band) {
+    // From the darkest pixel next to this one: a band's outermost pixels are often paper
+    // dimmed only in the 3x3 mean, the rim's step a pixel further in.
+    float darkest = 3 * 255;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        darkest = std::min(
+            darkest, sum_at(bgr, std::clamp(p.y + dy, 0, h - 1), std::clamp(p.x + dx, 0, w - 1)));
+    const cv::Point around[] = {{p.x - 1, p.y}, {p.x + 1, p.y}, {p.x, p.y - 1}, {p.x, p.y + 1}};
+    for (const cv::Point& q : around) {
+      if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
+      if (mask.at<unsigned char>(q) != 0 || state.at<unsigned char>(q) == in_band) continue;
+      ++edge.at<unsigned char>(p - origin);
+      // The paper is this pixel out or the next (an antialiased silhouette's half pixel).
+      const int x2 = std::clamp(2 * q.x - p.x, 0, w - 1), y2 = std::clamp(2 * q.y - p.y, 0, h - 1);
+      const float beyond = std::max(sum_at(bgr, q.y, q.x), sum_at(bgr, y2, x2));
+      const float lit = 3 * backdrop.brightness.at<float>(q);
+      if (beyond >= lit_paper * lit && beyond - darkest >= sharp_step * lit)
+        ++sharp.at<unsigned char>(p - origin);
+    }
+  }
+  // A band pixel is taken where the outer edge around it, within the band's reach, is mostly
+  // sharp: a rim band running on from lit paper into the object's own cast shadow is taken
+  // along the paper and left along the shadow.
+  cv::Mat edges, sharps;  // sums over the window, at most 4 x 25 x 25
+  cv::boxFilter(edge, edges, CV_16U, {window, window}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  cv::boxFilter(sharp, sharps, CV_16U, {window, window}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  cv::Mat out = mask.clone();
+  for (const cv::Point& p : band) {
+    const double e = edges.at<unsigned short>(p - origin);
+    if (e >= 3 && sharps.at<unsigned short>(p - origin) >= sharp_share * e)
+      out.at<unsigned char>(p) = 255;
+  }
+  return out;
+}
+
+}  // namespace shadescan
