@@ -17,7 +17,7 @@ constexpr int rim_reach = 6;
 constexpr float sharp_step = 0.3f;
 // The paper beyond the step: lit, not the inside of a shadow.
 constexpr float lit_paper = 0.85f;
-// The share of a band's outer edge that must be such a step.
+// The share of the band's outer edge near a pixel (within 2 rim_reach) that must be such a step.
 constexpr double sharp_share = 0.7;
 
 float sum_at(const cv::Mat& bgr, int row, int col) {
@@ -77,8 +77,8 @@ cv::Mat with_rim_bands(const cv::Mat& mask, const cv::Mat& bgr, const cv::Mat& s
   }
   if (band.empty()) return mask;
   // Each band pixel's outer edge: how many of its sides face the outside, and how many of
-  // those are a silhouette's sharp step.
-  // Counted in the band's bounding box only, widened by the window below.
+  // those are a silhouette's sharp step; counted in the band's bounding box, widened by the
+  // window they are summed over below.
   const int window = 4 * rim_reach + 1;
   cv::Rect box = cv::boundingRect(band);
   box = cv::Rect(box.x - window / 2, box.y - window / 2, box.width + window, box.height + window) &
