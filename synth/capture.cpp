@@ -96,38 +96,50 @@ KioskCapture kiosk_for(const std::string& scene_name, int variant) {
   return k;
 }
 
+namespace {
+
+// Each part of a kiosk capture and how it is switched off; the names are kiosk_part_names().
+struct KioskPart {
+  const char* name;
+  void (*off)(KioskCapture&);
+};
+
+const std::vector<KioskPart>& kiosk_parts() {
+  static const std::vector<KioskPart> parts = {
+      {"tilt", [](KioskCapture& k) { k.lamp_tilt_deg = 0; }},
+      // The share of the ambient an object's foot hides goes with it: none is left to hide.
+      {"ambient", [](KioskCapture& k) { k.ambient = k.contact = 0; }},
+      {"contact", [](KioskCapture& k) { k.contact = 0; }},
+      {"specular", [](KioskCapture& k) { k.specular = 0; }},
+      {"falloff", [](KioskCapture& k) { k.falloff = 0; }},
+      {"vignetting", [](KioskCapture& k) { k.vignetting = 0; }},
+      {"texture", [](KioskCapture& k) { k.texture = 0; }},
+      {"noise", [](KioskCapture& k) { k.noise_sigma = 0; }},
+      {"jpeg", [](KioskCapture& k) { k.jpeg_quality = 0; }},
+  };
+  return parts;
+}
+
+}  // namespace
+
 const std::vector<std::string>& kiosk_part_names() {
-  static const std::vector<std::string> names = {"tilt",     "ambient", "contact",
-                                                 "specular", "falloff", "vignetting",
-                                                 "texture",  "noise",   "jpeg"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const KioskPart& part : kiosk_parts()) out.emplace_back(part.name);
+    return out;
+  }();
   return names;
 }
 
 KioskCapture without(KioskCapture k, const std::vector<std::string>& parts) {
-  for (const std::string& part : parts) {
-    if (part == "tilt") {
-      k.lamp_tilt_deg = 0;
-    } else if (part == "ambient") {
-      k.ambient = 0;
-      k.contact = 0;  // the share of the ambient an object's foot hides: none left to hide
-    } else if (part == "contact") {
-      k.contact = 0;
-    } else if (part == "specular") {
-      k.specular = 0;
-    } else if (part == "falloff") {
-      k.falloff = 0;
-    } else if (part == "vignetting") {
-      k.vignetting = 0;
-    } else if (part == "texture") {
-      k.texture = 0;
-    } else if (part == "noise") {
-      k.noise_sigma = 0;
-    } else if (part == "jpeg") {
-      k.jpeg_quality = 0;
-    } else {
+  for (const std::string& name : parts) {
+    const auto& all = kiosk_parts();
+    const auto part =
+        std::find_if(all.begin(), all.end(), [&](const KioskPart& p) { return name == p.name; });
+    if (part == all.end())
       throw Error(ErrorKind::usage,
-                  "unknown kiosk part '" + part + "' (known: " + join(kiosk_part_names()) + ")");
-    }
+                  "unknown kiosk part '" + name + "' (known: " + join(kiosk_part_names()) + ")");
+    part->off(k);
   }
   return k;
 }

@@ -61,7 +61,7 @@ cv::Mat object_pixels_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
 cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop,
                          const Params& params) {
   const cv::Mat pixels = object_pixels_of(bgr, smooth, backdrop);
-  cv::Mat mask = pixels == 255;
+  cv::Mat mask = pixels == test_object;
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k3);
@@ -85,7 +85,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
                        cv::noArray(), 0, -box.tl());
       hole &= ~mask(box);  // the backdrop pixels inside it
       const int area = cv::countNonZero(hole);
-      const cv::Mat dim = hole & (pixels(box) == 128);
+      const cv::Mat dim = hole & (pixels(box) == test_dim);
       const int darker = cv::countNonZero(dim);
       const bool painted =
           2 * darker > area && median_ratio(bgr(box), backdrop.brightness(box), dim) >= shaded_face;
@@ -104,7 +104,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
     for (int col = 0; col < mask.cols; ++col) {
       if (!m[col] || in[col]) continue;
       if (colour_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col), backdrop,
-                      edge_spread) != 255)
+                      edge_spread) != test_object)
         m[col] = 0;
     }
   }

@@ -25,9 +25,12 @@ const cv::Vec3d kCream{0.70, 0.82, 0.90};  // BGR: a warm white, close to grey p
 // of the dome lies in a cast shadow (a third of the light) with a penumbra of sigma 3 px.
 cv::Mat dome(cv::Mat* truth, bool shadow = false) {
   const cv::Size size(400, 300);
-  cv::Mat light(size, CV_32F, cv::Scalar(1));
+  cv::Mat light(size, CV_32FC3, cv::Scalar(1, 1, 1));
   if (shadow) {
-    light(cv::Rect(int(kCx), 40, 170, 220)).setTo(1.0 / 3);
+    // The shadow's light is the room's, a little bluer than the lamp's: its paper's colour is off
+    // the lit paper's by more than the floor of its own sum and less than the lit paper's, so
+    // the test with the pixel's floor calls it object, and only its soft edge keeps it out.
+    light(cv::Rect(int(kCx), 40, 170, 220)).setTo(cv::Scalar(0.35, 1 / 3.0, 0.323));
     cv::GaussianBlur(light, light, {0, 0}, 3);
   }
   cv::Mat img(size, CV_8UC3), half(size, CV_8U);
@@ -43,7 +46,7 @@ cv::Mat dome(cv::Mat* truth, bool shadow = false) {
             ++inside;
             sum += kCream * std::sqrt(1 - (r / kRadius) * (r / kRadius));
           } else {
-            sum += kPaper * double(light.at<float>(y, x));
+            sum += kPaper.mul(cv::Vec3d(light.at<cv::Vec3f>(y, x)));
           }
         }
       for (int c = 0; c < 3; ++c)
