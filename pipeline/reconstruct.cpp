@@ -1,7 +1,9 @@
 #include "pipeline/reconstruct.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "base/error.hpp"
 #include "pipeline/backdrop/backdrop_outline.hpp"
@@ -10,6 +12,9 @@
 
 namespace shadescan {
 namespace {
+
+// Below this mean level (of 255) a frame is black: sensor noise on a dark frame, nothing lit.
+constexpr double black_frame_level = 8.0;
 
 class StageClock {
  public:
@@ -82,9 +87,17 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
   }
   clock.lap("contour");
   if (r.outline.components.empty()) {
-    throw Error(ErrorKind::no_object, mask.empty()
-                                          ? "no object found: the image has no closed outline"
-                                          : "no object found: the mask is empty");
+    if (!mask.empty()) throw Error(ErrorKind::no_object, "no object found: the mask is empty");
+    // A black frame is the operator's to fix (a lens cap, the lamp off, the exposure), not a
+    // missing object: say so.
+    const cv::Scalar channel_means = cv::mean(bgr);
+    const double level = (channel_means[0] + channel_means[1] + channel_means[2]) / 3;
+    if (level < black_frame_level) {
+      throw Error(ErrorKind::no_object, "no object found: the frame is black (mean level " +
+                                            std::to_string(static_cast<int>(std::lround(level))) +
+                                            " of 255)");
+    }
+    throw Error(ErrorKind::no_object, "no object found: the image has no closed outline");
   }
   const VertexSet vertices = generate_vertices(r.outline, effective);
   clock.lap("vertices");

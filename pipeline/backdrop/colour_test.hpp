@@ -44,7 +44,11 @@ inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::V
   const float noise = std::max(1.0f, backdrop.noise);
   const float sum = float(p[0]) + p[1] + p[2];
   const float lit = 3 * expected;  // the backdrop's sum here
-  if (sum < darkest_shadow * lit || sum > lit * (1 + brighter) + 9 * noise) return test_object;
+  // "Darker than any shadow" needs a backdrop bright enough to tell a shadow from black: in a
+  // frame whose backdrop reads within the noise of black (a lens cap, the lamp off, a camera's
+  // black frames at start) every pixel would be object.
+  const float darkest = darkest_shadow * lit > 3 * noise ? darkest_shadow * lit : 0.0f;
+  if (sum < darkest || sum > lit * (1 + brighter) + 9 * noise) return test_object;
   // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
   // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
   // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.

@@ -137,6 +137,36 @@ TEST(EndToEnd, BlankImageHasNoObject) {
   }
 }
 
+// A black frame (a lens cap, the lamp off, a camera's black frames at start) is no_object in
+// every mode, and says it is black: the backdrop outline once took an all-zero frame for one
+// object, "darker than any shadow" of a backdrop that read black, and modelled the whole frame.
+TEST(EndToEnd, ABlackFrameIsNoObjectInEveryModeAndSaysSo) {
+  cv::Mat noisy(480, 640, CV_8UC3);
+  cv::randu(noisy, cv::Scalar::all(0), cv::Scalar::all(6));
+  for (const cv::Mat& frame : {cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0)), noisy}) {
+    for (const std::string& mode : mode_names()) {
+      Params p;
+      p.mode = mode;
+      try {
+        reconstruct(frame, p, {});
+        ADD_FAILURE() << mode << ": a black frame gave a model";
+      } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::no_object) << mode << ": " << e.what();
+        EXPECT_NE(std::string(e.what()).find("the frame is black"), std::string::npos) << e.what();
+      }
+    }
+  }
+  // A dim frame that is lit (backdrop at 12 of 255, an object darker and bluer) is no black
+  // frame: the backdrop outline still finds its object.
+  cv::Mat dim(480, 640, CV_8UC3, cv::Scalar::all(12));
+  cv::circle(dim, {320, 240}, 100, cv::Scalar(20, 9, 4), cv::FILLED);
+  Params p;
+  p.mode = "color-sfs";
+  const Reconstruction r = reconstruct(dim, p, {});
+  ASSERT_EQ(r.outline.components.size(), 1u);
+  EXPECT_NEAR(cv::countNonZero(r.outline.mask), CV_PI * 100 * 100, 0.05 * CV_PI * 100 * 100);
+}
+
 // Dust on an empty backdrop: specks of 1 to 8 px and thin scratches, in every mode, end as
 // no_object (or a model), never as a crash. A 5x5 speck once gave a flat triangulation whose
 // domain walk dereferenced NULL.
