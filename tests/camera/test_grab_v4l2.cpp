@@ -51,11 +51,10 @@ class Grab : public ::testing::Test {
 
 TEST_F(Grab, OneFrameOfTheFakeCameraAfterItsExposureSettles) {
   const std::string device = test::device_for_test();
-  const fs::path frames = test::make_frames("grab", cv::Scalar(40, 120, 200));
+  const test::FramesDir frames = test::make_frames("grab", cv::Scalar(40, 120, 200));
   test::FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_FRAMES", frames.string()}});
   const fs::path out = work / "backdrop.png";
   const GrabRun run = grab("--device " + device + " -o " + out.string());
-  fs::remove_all(frames);
   ASSERT_EQ(run.status, 0) << run.output;
   const cv::Mat frame = cv::imread(out.string());
   ASSERT_EQ(frame.size(), cv::Size(640, 480));
@@ -68,7 +67,7 @@ TEST_F(Grab, OneFrameOfTheFakeCameraAfterItsExposureSettles) {
 }
 
 TEST_F(Grab, TheFirstFrameOfAReplayConfiguration) {
-  const fs::path frames = test::make_frames("grab-replay", cv::Scalar(10, 20, 30), 2);
+  const test::FramesDir frames = test::make_frames("grab-replay", cv::Scalar(10, 20, 30), 2);
   const fs::path config = work / "shadescan.toml";
   // Its background is missing: grab is how it is made, so it must not need it.
   std::ofstream(config) << "[source]\nkind = \"replay\"\npath = \"" << frames.string()
@@ -76,7 +75,6 @@ TEST_F(Grab, TheFirstFrameOfAReplayConfiguration) {
                         << "\"\n";
   const fs::path out = work / "first.png";
   const GrabRun run = grab("--config " + config.string() + " -o " + out.string());
-  fs::remove_all(frames);
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_EQ(cv::imread(out.string()).at<cv::Vec3b>(5, 5), cv::Vec3b(10, 20, 30));
 }
