@@ -1,5 +1,5 @@
 // shadescan eval [--out DIR] [--scenes a,b] [--modes a,b] [--size WxH] [--capture clean|kiosk|both]
-//                [--kiosk-variant N] [--kiosk-off PART,...]
+//                [--kiosk-variant N] [--kiosk-off PART,...] [--neutral SHARE]
 //                [--set K=V]... [--renders] [--pictures] [--footprints]
 #include <algorithm>
 #include <filesystem>
@@ -40,6 +40,7 @@ struct EvalArgs {
   std::string capture = "both";
   int kiosk_variant = 0;
   std::vector<std::string> kiosk_off;
+  double neutral = 0;
   std::vector<std::string> sets;
   bool renders = false;
   bool pictures = false;
@@ -70,6 +71,7 @@ void run(const EvalArgs& args) {
   }
   options.kiosk_variant = args.kiosk_variant;
   options.kiosk_off = args.kiosk_off;
+  options.neutral = args.neutral;
   for (const auto& kv : args.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -165,6 +167,11 @@ void add_eval_command(CLI::App& app) {
                   "parts of every kiosk capture switched off, to see what each costs: " +
                       join(synth::kiosk_part_names()) + " (comma-separated)")
       ->delimiter(',');
+  cmd->add_option("--neutral", args->neutral,
+                  "every object of the kiosk captures painted in the paper's own colour times this "
+                  "share (0..1; needs --capture kiosk): what the colour test cannot tell from a "
+                  "shadow")
+      ->capture_default_str();
   cmd->add_option("--set", args->sets, "a pipeline parameter KEY=VALUE for every run (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -67,6 +67,12 @@ void check_names(const EvalOptions& options) {
       throw Error(ErrorKind::usage, "unknown capture '" + c + "' (known: clean, kiosk)");
   }
   (void)synth::without(synth::KioskCapture{}, options.kiosk_off);  // names an unknown part
+  if (options.neutral != 0) {
+    (void)synth::in_paper_colour(synth::Scene{}, synth::KioskCapture{}, options.neutral);
+    for (const auto& c : options.captures)
+      if (c != "kiosk")
+        throw Error(ErrorKind::usage, "a paper-colour share applies to kiosk captures only");
+  }
   synth::SceneOptions probe;
   probe.size = options.size;
   probe.noise_sigma = options.noise_sigma;
@@ -93,7 +99,11 @@ std::vector<EvalRow> run_eval(const EvalOptions& options) {
     for (const auto& capture : options.captures) {
       const synth::KioskCapture kiosk =
           synth::without(synth::kiosk_for(name, options.kiosk_variant), options.kiosk_off);
-      synth::Scene scene = capture == "kiosk" ? synth::kiosk_capture(clean, kiosk) : clean;
+      synth::Scene scene = clean;
+      if (capture == "kiosk")
+        scene = synth::kiosk_capture(
+            options.neutral > 0 ? synth::in_paper_colour(clean, kiosk, options.neutral) : clean,
+            kiosk);
       const cv::Vec3d lamp = capture == "kiosk" ? synth::lamp_direction(kiosk) : cv::Vec3d(0, 0, 1);
       if (capture != "clean")
         scene.name += "-" + capture;  // e.g. renders/vase-kiosk-value-front.png

@@ -39,6 +39,9 @@ struct EvalOptions {
   std::vector<std::string> captures{"clean"};
   int kiosk_variant = 0;  // synth::kiosk_for's variant: 0 the benchmark's, others held out
   std::vector<std::string> kiosk_off;  // synth::kiosk_part_names() switched off in every kiosk
+  // > 0: every object of the kiosk captures painted in the paper's colour times this share
+  // (synth::in_paper_colour); kiosk captures only.
+  double neutral = 0;
   Params params;  // every run starts from these; mode (and max_objects, see run_eval) per run
   // Called with each picture before its modes run, e.g. to save it.
   std::function<void(const synth::Scene&)> on_scene;

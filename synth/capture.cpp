@@ -144,6 +144,18 @@ KioskCapture without(KioskCapture k, const std::vector<std::string>& parts) {
   return k;
 }
 
+Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share) {
+  if (!(share > 0 && share <= 1))
+    throw Error(ErrorKind::usage, "the paper-colour share must be in (0, 1]");
+  Scene out = scene;
+  out.albedo = scene.albedo.clone();
+  const cv::Vec3f paint(static_cast<float>(kiosk.paper[0] * share),
+                        static_cast<float>(kiosk.paper[1] * share),
+                        static_cast<float>(kiosk.paper[2] * share));
+  out.albedo.setTo(cv::Scalar(paint[0], paint[1], paint[2]), scene.mask);
+  return out;
+}
+
 cv::Vec3d lamp_direction(const KioskCapture& k) {
   const double t = radians(k.lamp_tilt_deg), a = radians(k.lamp_azimuth_deg);
   return {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)};

@@ -56,6 +56,12 @@ const std::vector<std::string>& kiosk_part_names();
 // k with each named part switched off (its amount 0). Throws Error(usage) naming an unknown part.
 KioskCapture without(KioskCapture k, const std::vector<std::string>& parts);
 
+// The scene with every object painted in the kiosk paper's own colour times `share` (0 < share
+// <= 1): white, grey or black on paper of its chromaticity, which the backdrop outline's colour
+// test cannot tell from a shadow. Only the albedo changes; kiosk_capture renders it. Throws
+// Error(usage) for a share outside (0, 1].
+Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share);
+
 // The unit vector towards the lamp (x right, y down, z towards the camera), as the pipeline
 // reports its estimate (Reconstruction::light).
 cv::Vec3d lamp_direction(const KioskCapture& k);

@@ -9,6 +9,7 @@
 #include "base/order_statistics.hpp"
 #include "pipeline/backdrop/colour_test.hpp"
 #include "pipeline/backdrop/half_coverage.hpp"
+#include "pipeline/backdrop/neutral_objects.hpp"
 #include "pipeline/backdrop/rim_bands.hpp"
 
 namespace shadescan {
@@ -122,7 +123,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
         cv::drawContours(mask, contours, static_cast<int>(i), cv::Scalar(0), cv::FILLED);
     }
   }
-  return mask;
+  return with_neutral_objects(mask, pixels, bgr, backdrop, params, min_area);
 }
 
 }  // namespace

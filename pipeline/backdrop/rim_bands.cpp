@@ -5,25 +5,15 @@
 #include <vector>
 
 #include "pipeline/backdrop/colour_test.hpp"
+#include "pipeline/backdrop/sharp_step.hpp"
 
 namespace shadescan {
 namespace {
 
 // How far a rim's darkness reaches past the colour test's edge: 3-5 px on the clean renders.
 constexpr int rim_reach = 6;
-// A silhouette's step onto the paper, as a share of the lit backdrop. A penumbra of a few px
-// climbs at most ~0.2 of it over the same 2-3 px (a Gaussian edge of sigma 3 px from a quarter
-// of the lit paper: 0.2), an antialiased silhouette from a dark rim 0.5 or more.
-constexpr float sharp_step = 0.3f;
-// The paper beyond the step: lit, not the inside of a shadow.
-constexpr float lit_paper = 0.85f;
 // The share of the band's outer edge near a pixel (within 2 rim_reach) that must be such a step.
 constexpr double sharp_share = 0.7;
-
-float sum_at(const cv::Mat& bgr, int row, int col) {
-  const cv::Vec3b& p = bgr.at<cv::Vec3b>(row, col);
-  return float(p[0]) + p[1] + p[2];
-}
 
 // Pixel states of the search.
 constexpr unsigned char unseen = 0, looked_at = 1, in_band = 2;
@@ -86,24 +76,13 @@ cv::Mat with_rim_bands(const cv::Mat& mask, const cv::Mat& bgr, const cv::Mat& s
   cv::Mat edge = cv::Mat::zeros(box.size(), CV_8U), sharp = edge.clone();
   const cv::Point origin = box.tl();
   for (const cv::Point& p : band) {
-    // From the darkest pixel next to this one: a band's outermost pixels are often paper
-    // dimmed only in the 3x3 mean, the rim's step a pixel further in.
-    float darkest = 3 * 255;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        darkest = std::min(
-            darkest, sum_at(bgr, std::clamp(p.y + dy, 0, h - 1), std::clamp(p.x + dx, 0, w - 1)));
+    const float darkest = darkest_around(bgr, p);
     const cv::Point around[] = {{p.x - 1, p.y}, {p.x + 1, p.y}, {p.x, p.y - 1}, {p.x, p.y + 1}};
     for (const cv::Point& q : around) {
       if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
       if (mask.at<unsigned char>(q) != 0 || state.at<unsigned char>(q) == in_band) continue;
       ++edge.at<unsigned char>(p - origin);
-      // The paper is this pixel out or the next (an antialiased silhouette's half pixel).
-      const int x2 = std::clamp(2 * q.x - p.x, 0, w - 1), y2 = std::clamp(2 * q.y - p.y, 0, h - 1);
-      const float beyond = std::max(sum_at(bgr, q.y, q.x), sum_at(bgr, y2, x2));
-      const float lit = 3 * backdrop.brightness.at<float>(q);
-      if (beyond >= lit_paper * lit && beyond - darkest >= sharp_step * lit)
-        ++sharp.at<unsigned char>(p - origin);
+      if (is_sharp_step(bgr, backdrop, p, q, darkest)) ++sharp.at<unsigned char>(p - origin);
     }
   }
   // A band pixel is taken where the outer edge around it, within the band's reach, is mostly

@@ -99,6 +99,28 @@ TEST(EvalCli, KioskPartsSwitchedOffAndFootprintPictures) {
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
+// --neutral paints every object in the paper's own colour: the colour test alone finds none of
+// them (no object); the backdrop outline finds the dome by its sharp edge, as Canny does.
+TEST(EvalCli, ObjectsInThePapersOwnColour) {
+  TempDir dir;
+  const auto out = dir / "results";
+  const auto r = run_shadescan({"eval", "--scenes", "two-colour-dome", "--modes", "color-sfs",
+                                "--capture", "kiosk", "--neutral", "0.55", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = test::read_file(out / "eval.csv");
+  EXPECT_NE(csv.find("two-colour-dome,color-sfs,0."), std::string::npos) << csv;  // a model
+  EXPECT_NE(csv.find(",kiosk,0.99"), std::string::npos) << csv;  // footprint IoU ~0.996
+  // A share outside (0, 1], or the clean capture (the paper there is white), is usage.
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--capture", "kiosk", "--neutral", "1.5"},
+        std::vector<std::string>{"--neutral", "0.5"}}) {
+    std::vector<std::string> args{"eval", "--scenes", "vase", "--out", (dir / "x").string()};
+    args.insert(args.end(), bad.begin(), bad.end());
+    EXPECT_EQ(run_shadescan(args).exit_code, 2);
+  }
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
 TEST(EvalCli, UnknownSceneOrModeIsUsageAndWritesNothing) {
   TempDir dir;
   const auto out = dir / "results";

@@ -4,6 +4,8 @@
 // as the border.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.hpp"
@@ -171,6 +173,53 @@ TEST(BackdropOutline, ABareBackdropHasNoObject) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::no_object) << e.what();
   }
+}
+
+// Grey paper with a dim neutral disc of radius 100 px at the centre, shaded like a sphere lit
+// from the camera (albedo times 0.15 + 0.85 n_z), and its shadow offset to the lower right ending
+// in a penumbra of ~6 px; sensor noise of sigma 2. albedo 0: the shadow alone.
+cv::Mat neutral_scene(double albedo) {
+  cv::Mat img(480, 640, CV_8UC3);
+  cv::Mat noise(img.size(), CV_32FC3);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(2));
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const double shadow = std::clamp((std::hypot(x - 360.0, y - 250.0) - 95) / 6, 0.0, 1.0);
+      cv::Vec3d p = cv::Vec3d(196, 200, 202) * (0.55 + 0.45 * shadow);
+      const double r = std::hypot(x - 320.0, y - 240.0) / 100;
+      if (albedo > 0 && r < 1)
+        p = cv::Vec3d::all(200 * albedo * (0.15 + 0.85 * std::sqrt(1 - r * r)));
+      const cv::Vec3f n = noise.at<cv::Vec3f>(y, x);
+      for (int c = 0; c < 3; ++c)
+        img.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<unsigned char>(p[c] + n[c]);
+    }
+  }
+  return img;
+}
+
+// White, grey and dark grey objects on paper of their chromaticity are dim pixels of the
+// paper's colour, as a shadow is; they end on the paper in a sharp step and are found, without
+// the shadow that merges with them (the colour test alone found none of them).
+TEST(BackdropOutline, NeutralObjectsAreFoundWithoutTheirShadow) {
+  cv::Mat truth = cv::Mat::zeros(480, 640, CV_8U);
+  cv::circle(truth, {320, 240}, 100, cv::Scalar(255), cv::FILLED);
+  for (const double albedo : {0.97, 0.55, 0.3}) {
+    const cv::Mat img = neutral_scene(albedo);
+    const cv::Mat mask = backdrop_mask(img, backdrop_from_border(img), backdrop_params());
+    EXPECT_GT(iou(mask, truth), 0.95) << "albedo " << albedo;
+    Params p;
+    p.mode = "color-sfs";
+    const Reconstruction r = reconstruct(img, p);
+    EXPECT_EQ(r.outline.components.size(), 1u) << "albedo " << albedo;
+  }
+}
+
+// A shadow with nothing in the frame to cast it (an operator's arm over the kiosk) ends in a
+// penumbra all round: it stays backdrop.
+TEST(BackdropOutline, AFreeShadowIsNoObject) {
+  const cv::Mat img = neutral_scene(0);
+  const cv::Mat mask = backdrop_mask(img, backdrop_from_border(img), backdrop_params());
+  EXPECT_EQ(cv::countNonZero(mask), 0);
 }
 
 // Half the border in shadow: the fitted brightness at the centre stays the lit paper's.

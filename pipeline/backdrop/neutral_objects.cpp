@@ -1,0 +1,125 @@
+#include "pipeline/backdrop/neutral_objects.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "pipeline/backdrop/colour_test.hpp"
+#include "pipeline/backdrop/sharp_step.hpp"
+#include "pipeline/paper/outline.hpp"
+
+namespace shadescan {
+namespace {
+
+// How far a dim region must stay from the mask to be free-standing: a shadow, or the shaded
+// side, of an object the colour test found touches it.
+constexpr int apart = 3;
+// Around a region, the paper's outline is looked for this far (px) beyond its bounds.
+constexpr int margin = 8;
+// The least share of a part's outline that is a sharp step. Through the kiosk camera a neutral
+// object's outline is a step onto the paper on its lit side only: on the far side it meets its
+// own cast shadow, as dark as its shaded rim (shares 0.1-0.8 were measured); a shadow alone
+// shows next to none.
+constexpr double sharp_outline = 0.2;
+// The step's far side may be paper of any brightness: an object resting on the paper darkens it
+// next to itself (the sky it hides), to 0.7-0.8 of the lit paper, and the rim bands' condition
+// of lit paper there left no neutral object of the kiosk renders a sharp pixel.
+constexpr float any_paper = 0.0f;
+
+// The share of the outline of each labelled part (CV_32S, 0 none) of `crop` that is a sharp
+// step out of it, by label.
+std::vector<double> sharp_shares(const cv::Mat& parts, int count, const cv::Mat& bgr, cv::Rect crop,
+                                 const BackdropModel& backdrop) {
+  std::vector<int> edge(static_cast<std::size_t>(count), 0), sharp(edge.size(), 0);
+  for (int y = 0; y < parts.rows; ++y) {
+    const auto* l = parts.ptr<int>(y);
+    for (int x = 0; x < parts.cols; ++x) {
+      const int part = l[x];
+      if (part == 0) continue;
+      const cv::Point p(x + crop.x, y + crop.y);
+      bool outline = false;
+      float darkest = 0;
+      const cv::Point beside[] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+      for (const cv::Point& b : beside) {
+        if (b.x < 0 || b.y < 0 || b.x >= parts.cols || b.y >= parts.rows) continue;
+        if (parts.at<int>(b) == part) continue;
+        if (!outline) darkest = darkest_around(bgr, p);
+        outline = true;
+        ++edge[part];
+        if (is_sharp_step(bgr, backdrop, p, b + crop.tl(), darkest, any_paper)) ++sharp[part];
+      }
+    }
+  }
+  std::vector<double> share(edge.size(), 0.0);
+  for (std::size_t i = 1; i < share.size(); ++i)
+    share[i] = edge[i] > 0 ? double(sharp[i]) / edge[i] : 0.0;
+  return share;
+}
+
+}  // namespace
+
+cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const cv::Mat& bgr,
+                             const BackdropModel& backdrop, const Params& params, double min_area) {
+  CV_Assert(mask.type() == CV_8U && pixels.type() == CV_8U && bgr.type() == CV_8UC3 &&
+            mask.size() == bgr.size() && pixels.size() == bgr.size());
+  cv::Mat candidate = (pixels != test_backdrop) & ~mask;
+  cv::morphologyEx(candidate, candidate, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+  cv::Mat labels, stats, centroids;
+  const int count =
+      cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 8, CV_32S);
+  std::vector<char> wanted(static_cast<std::size_t>(count), 0);
+  bool any = false;
+  for (int label = 1; label < count; ++label) {
+    wanted[label] = stats.at<int>(label, cv::CC_STAT_AREA) >= min_area;
+    any = any || wanted[label];
+  }
+  if (!any) return mask;
+  {
+    // A region against an object the colour test found is that object's shadow or shading.
+    cv::Mat near;
+    cv::dilate(mask, near,
+               cv::getStructuringElement(cv::MORPH_RECT, {2 * apart + 1, 2 * apart + 1}));
+    for (int y = 0; y < near.rows; ++y) {
+      const auto* l = labels.ptr<int>(y);
+      const auto* n = near.ptr<unsigned char>(y);
+      for (int x = 0; x < near.cols; ++x)
+        if (n[x] != 0) wanted[l[x]] = 0;
+    }
+  }
+  Params canny = params;
+  canny.max_objects = 0;
+  cv::Mat out = mask.clone();
+  for (int label = 1; label < count; ++label) {
+    if (!wanted[label]) continue;
+    const cv::Rect box(
+        stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    const cv::Rect around =
+        cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
+        cv::Rect(0, 0, bgr.cols, bgr.rows);
+    // The region within its outer outline: a white object's lit top reads as paper.
+    cv::Mat filled = cv::Mat::zeros(around.size(), CV_8U);
+    {
+      std::vector<std::vector<cv::Point>> outer;
+      cv::findContours(labels(around) == label, outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      cv::drawContours(filled, outer, -1, cv::Scalar(255), cv::FILLED);
+    }
+    // The region holds the object and the paper it darkens (its shadow, the contact's dim paper
+    // around it); the paper's outline there follows the object's steep edge and none of the
+    // contact's soft one: where the lamp is near the lens it is the object alone, where the lamp
+    // is off the axis it follows the shadow's penumbra too.
+    const cv::Mat edged = find_outline(bgr(around), canny).mask & filled;
+    cv::Mat parts, part_stats, part_centroids;
+    const int part_count =
+        cv::connectedComponentsWithStats(edged, parts, part_stats, part_centroids, 8, CV_32S);
+    const std::vector<double> share = sharp_shares(parts, part_count, bgr, around, backdrop);
+    cv::Mat taken = out(around);
+    for (int part = 1; part < part_count; ++part) {
+      if (part_stats.at<int>(part, cv::CC_STAT_AREA) >= min_area && share[part] >= sharp_outline)
+        taken.setTo(255, parts == part);
+    }
+  }
+  return out;
+}
+
+}  // namespace shadescan

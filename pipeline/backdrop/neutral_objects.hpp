@@ -1,0 +1,24 @@
+#pragma once
+// Objects the colour test cannot see. A white, grey or black-and-white object on paper of its own
+// chromaticity (plaster, stone, steel on grey paper) is, pixel by pixel, a shadow: darker than
+// the paper and of its colour, its lit top perhaps the paper's brightness. A shadow of an object
+// the mask holds lies against that object; a dim region standing free of every object is either
+// the shadow of something outside the frame (an operator's arm: soft-edged, from so far) or such
+// an object, which ends on the lit paper in a sharp step along most of its outline.
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/backdrop/backdrop_model.hpp"
+#include "pipeline/params.hpp"
+
+namespace shadescan {
+
+// mask (CV_8U, 255 object) with the neutral objects added: in each region of at least min_area
+// px that the colour test calls dim or object (`pixels`, its 255 / 128 / 0 per pixel), more than
+// 3 px from the mask, the parts the paper's outline (find_outline, params' Canny) closes within
+// it, of at least min_area px, at least a fifth of whose outline is a sharp step (sharp_step.hpp,
+// onto paper of any brightness). bgr is the frame (CV_8UC3), backdrop its model.
+cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const cv::Mat& bgr,
+                             const BackdropModel& backdrop, const Params& params, double min_area);
+
+}  // namespace shadescan
