@@ -68,7 +68,7 @@ void check_names(const EvalOptions& options) {
   }
   (void)synth::without(synth::KioskCapture{}, options.kiosk_off);  // names an unknown part
   if (options.neutral != 0) {
-    (void)synth::in_paper_colour(synth::Scene{}, synth::KioskCapture{}, options.neutral);
+    synth::check_paper_share(options.neutral);
     for (const auto& c : options.captures)
       if (c != "kiosk")
         throw Error(ErrorKind::usage, "a paper-colour share applies to kiosk captures only");

@@ -1,7 +1,6 @@
 #include "pipeline/reconstruct.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -94,8 +93,7 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
     const double level = (channel_means[0] + channel_means[1] + channel_means[2]) / 3;
     if (level < black_frame_level) {
       throw Error(ErrorKind::no_object, "no object found: the frame is black (mean level " +
-                                            std::to_string(static_cast<int>(std::lround(level))) +
-                                            " of 255)");
+                                            std::to_string(static_cast<int>(level)) + " of 255)");
     }
     throw Error(ErrorKind::no_object, "no object found: the image has no closed outline");
   }

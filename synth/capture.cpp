@@ -144,9 +144,13 @@ KioskCapture without(KioskCapture k, const std::vector<std::string>& parts) {
   return k;
 }
 
-Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share) {
+void check_paper_share(double share) {
   if (!(share > 0 && share <= 1))
     throw Error(ErrorKind::usage, "the paper-colour share must be in (0, 1]");
+}
+
+Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share) {
+  check_paper_share(share);
   Scene out = scene;
   out.albedo = scene.albedo.clone();
   const cv::Vec3f paint(static_cast<float>(kiosk.paper[0] * share),

@@ -59,8 +59,9 @@ KioskCapture without(KioskCapture k, const std::vector<std::string>& parts);
 // The scene with every object painted in the kiosk paper's own colour times `share` (0 < share
 // <= 1): white, grey or black on paper of its chromaticity, which the backdrop outline's colour
 // test cannot tell from a shadow. Only the albedo changes; kiosk_capture renders it. Throws
-// Error(usage) for a share outside (0, 1].
+// Error(usage) for a share outside (0, 1] (check_paper_share).
 Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share);
+void check_paper_share(double share);
 
 // The unit vector towards the lamp (x right, y down, z towards the camera), as the pipeline
 // reports its estimate (Reconstruction::light).

@@ -4,7 +4,8 @@
 // the paper and of its colour, its lit top perhaps the paper's brightness. A shadow of an object
 // the mask holds lies against that object; a dim region standing free of every object is either
 // the shadow of something outside the frame (an operator's arm: soft-edged, from so far) or such
-// an object, which ends on the lit paper in a sharp step along most of its outline.
+// an object, whose outline is a sharp step wherever it meets paper brighter than its rim (its
+// lit side at least; its far side may meet its own cast shadow, as dark).
 
 #include <opencv2/core.hpp>
 
