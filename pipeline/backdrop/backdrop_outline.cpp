@@ -123,7 +123,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
         cv::drawContours(mask, contours, static_cast<int>(i), cv::Scalar(0), cv::FILLED);
     }
   }
-  return with_neutral_objects(mask, pixels, bgr, backdrop, params, min_area);
+  return with_neutral_objects(mask, pixels, bgr, smooth, backdrop, params, min_area);
 }
 
 }  // namespace

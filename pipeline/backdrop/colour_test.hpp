@@ -33,11 +33,25 @@ inline constexpr unsigned char test_object = 255, test_dim = 128, test_backdrop 
 // to the paper's colour and, in the dark of a cast shadow, noise too.
 enum class ChromaFloor { lit, pixel };
 
+// True when the 3x3 mean `p` (its B + G + R `sum`) is away from the backdrop's chromaticity `ref`
+// by more than the paper's tint and the noise explain, `lit` the backdrop's sum there. Written
+// without divisions: |(B, G) / S - ref| > tolerance is |(B, G) - ref S| > tolerance S.
+inline bool chroma_differs(const cv::Vec3b& p, float sum, float lit, const cv::Vec2f& ref,
+                           const BackdropModel& backdrop, float spread, ChromaFloor floor) {
+  // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
+  // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
+  // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
+  const float noisy = 4 * backdrop.chroma_noise * std::max(sum, lit);
+  const float scaled =
+      spread * (floor == ChromaFloor::lit ? std::max(chroma_floor * std::max(sum, lit), noisy)
+                                          : std::max(chroma_floor * sum, noisy));
+  const float db = p[0] - ref[0] * sum, dg = p[1] - ref[1] * sum;
+  return db * db + dg * dg > scaled * scaled;
+}
+
 // 255 object, 128 darker than the backdrop but of its colour, 0 backdrop. `p` is the 3x3 mean,
 // `expected` the backdrop's brightness here (mean of B, G, R), `ref` its chromaticity here.
 // `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border was measured on).
-// Written without divisions, on the sum S = B + G + R: the chromaticity test
-// |(B, G) / S - ref| > tolerance is |(B, G) - ref S| > tolerance S.
 inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
                                  const BackdropModel& backdrop, float spread,
                                  ChromaFloor floor = ChromaFloor::lit) {
@@ -49,15 +63,7 @@ inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::V
   // black frames at start) every pixel would be object.
   const float darkest = darkest_shadow * lit > 3 * noise ? darkest_shadow * lit : 0.0f;
   if (sum < darkest || sum > lit * (1 + brighter) + 9 * noise) return test_object;
-  // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
-  // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
-  // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
-  const float noisy = 4 * backdrop.chroma_noise * std::max(sum, lit);
-  const float scaled =
-      spread * (floor == ChromaFloor::lit ? std::max(chroma_floor * std::max(sum, lit), noisy)
-                                          : std::max(chroma_floor * sum, noisy));
-  const float db = p[0] - ref[0] * sum, dg = p[1] - ref[1] * sum;
-  if (db * db + dg * dg > scaled * scaled) return test_object;
+  if (chroma_differs(p, sum, lit, ref, backdrop, spread, floor)) return test_object;
   return sum < uncertain_below * lit ? test_dim : test_backdrop;
 }
 

@@ -25,6 +25,43 @@ constexpr double sharp_outline = 0.2;
 // of lit paper there left no neutral object of the kiosk renders a sharp pixel.
 constexpr float any_paper = 0.0f;
 
+// An object the colour test found of the paper's own colour: fewer than this share of its pixels
+// differ from the paper in chromaticity (it was found by its brightness, darker than any shadow
+// or brighter than the paper), and the rest of it, dim like a shadow, was left out.
+constexpr double neutral_chroma = 0.2;
+
+// The mask's objects (255) of the paper's own colour, by neutral_chroma; `smooth` the 3x3 mean
+// the colour test reads.
+cv::Mat neutral_components(const cv::Mat& mask, const cv::Mat& smooth,
+                           const BackdropModel& backdrop) {
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  std::vector<int> differing(static_cast<std::size_t>(count), 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* l = labels.ptr<int>(y);
+    const auto* p = smooth.ptr<cv::Vec3b>(y);
+    const auto* expected = backdrop.brightness.ptr<float>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (l[x] == 0) continue;
+      const float sum = float(p[x][0]) + p[x][1] + p[x][2];
+      if (chroma_differs(p[x], sum, 3 * expected[x], backdrop_chroma_at(backdrop, y, x), backdrop,
+                         1, ChromaFloor::lit))
+        ++differing[l[x]];
+    }
+  }
+  std::vector<unsigned char> neutral(differing.size(), 0);
+  for (int label = 1; label < count; ++label)
+    neutral[label] =
+        differing[label] < neutral_chroma * stats.at<int>(label, cv::CC_STAT_AREA) ? 255 : 0;
+  cv::Mat out(mask.size(), CV_8U);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* l = labels.ptr<int>(y);
+    auto* o = out.ptr<unsigned char>(y);
+    for (int x = 0; x < mask.cols; ++x) o[x] = neutral[l[x]];
+  }
+  return out;
+}
+
 // The share of the outline of each labelled part (CV_32S, 0 none) of `crop` that is a sharp
 // step out of it, by label.
 std::vector<double> sharp_shares(const cv::Mat& parts, int count, const cv::Mat& bgr, cv::Rect crop,
@@ -58,12 +95,19 @@ std::vector<double> sharp_shares(const cv::Mat& parts, int count, const cv::Mat&
 }  // namespace
 
 cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const cv::Mat& bgr,
-                             const BackdropModel& backdrop, const Params& params, double min_area) {
+                             const cv::Mat& smooth, const BackdropModel& backdrop,
+                             const Params& params, double min_area) {
   CV_Assert(mask.type() == CV_8U && pixels.type() == CV_8U && bgr.type() == CV_8UC3 &&
-            mask.size() == bgr.size() && pixels.size() == bgr.size());
+            smooth.type() == CV_8UC3 && mask.size() == bgr.size() && pixels.size() == bgr.size() &&
+            smooth.size() == bgr.size());
+  // An object of the paper's colour the mask holds in part (its darkest or brightest pixels) is
+  // looked at whole, with the dim rest of it.
+  const cv::Mat neutral = neutral_components(mask, smooth, backdrop);
+  const cv::Mat coloured = mask & ~neutral;
   cv::Mat candidate = (pixels != test_backdrop) & ~mask;
   cv::morphologyEx(candidate, candidate, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+  candidate |= neutral;
   cv::Mat labels, stats, centroids;
   const int count =
       cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 8, CV_32S);
@@ -75,9 +119,9 @@ cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const c
   }
   if (!any) return mask;
   {
-    // A region against an object the colour test found is that object's shadow or shading.
+    // A region against a coloured object is that object's shadow or shading.
     cv::Mat near;
-    cv::dilate(mask, near,
+    cv::dilate(coloured, near,
                cv::getStructuringElement(cv::MORPH_RECT, {2 * apart + 1, 2 * apart + 1}));
     for (int y = 0; y < near.rows; ++y) {
       const auto* l = labels.ptr<int>(y);

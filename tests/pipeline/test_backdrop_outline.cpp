@@ -175,10 +175,11 @@ TEST(BackdropOutline, ABareBackdropHasNoObject) {
   }
 }
 
-// Grey paper with a dim neutral disc of radius 100 px at the centre, shaded like a sphere lit
-// from the camera (albedo times 0.15 + 0.85 n_z), and its shadow offset to the lower right ending
-// in a penumbra of ~6 px; sensor noise of sigma 2. albedo 0: the shadow alone.
-cv::Mat neutral_scene(double albedo) {
+// Grey paper with a dim neutral disc of radius 100 px at the centre, shaded like a sphere
+// (albedo times 0.15 + 0.85 n.L, the lamp at the camera or `lamp_x` of the way to the left), and
+// its shadow offset to the lower right ending in a penumbra of ~6 px; sensor noise of sigma 2.
+// albedo 0: the shadow alone.
+cv::Mat neutral_scene(double albedo, double lamp_x = 0) {
   cv::Mat img(480, 640, CV_8UC3);
   cv::Mat noise(img.size(), CV_32FC3);
   cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(2));
@@ -187,8 +188,11 @@ cv::Mat neutral_scene(double albedo) {
       const double shadow = std::clamp((std::hypot(x - 360.0, y - 250.0) - 95) / 6, 0.0, 1.0);
       cv::Vec3d p = cv::Vec3d(196, 200, 202) * (0.55 + 0.45 * shadow);
       const double r = std::hypot(x - 320.0, y - 240.0) / 100;
-      if (albedo > 0 && r < 1)
-        p = cv::Vec3d::all(200 * albedo * (0.15 + 0.85 * std::sqrt(1 - r * r)));
+      if (albedo > 0 && r < 1) {
+        const double nx = (x - 320.0) / 100, nz = std::sqrt(1 - r * r);
+        const double lit = std::max(0.0, -nx * lamp_x + nz * std::sqrt(1 - lamp_x * lamp_x));
+        p = cv::Vec3d::all(200 * albedo * (0.15 + 0.85 * lit));
+      }
       const cv::Vec3f n = noise.at<cv::Vec3f>(y, x);
       for (int c = 0; c < 3; ++c)
         img.at<cv::Vec3b>(y, x)[c] = cv::saturate_cast<unsigned char>(p[c] + n[c]);
@@ -212,6 +216,21 @@ TEST(BackdropOutline, NeutralObjectsAreFoundWithoutTheirShadow) {
     const Reconstruction r = reconstruct(img, p);
     EXPECT_EQ(r.outline.components.size(), 1u) << "albedo " << albedo;
   }
+}
+
+// A dark grey sphere lit from the left: its shaded right half is darker than any shadow, and the
+// colour test takes it for the object; the lit left half is dim paper colour, which the mask's
+// shadow rule left out as the shadow of that half. Looked at whole, it is found whole.
+TEST(BackdropOutline, ADarkGreyObjectIsFoundWhole) {
+  cv::Mat truth = cv::Mat::zeros(480, 640, CV_8U);
+  cv::circle(truth, {320, 240}, 100, cv::Scalar(255), cv::FILLED);
+  const cv::Mat img = neutral_scene(0.3, 0.8);
+  const BackdropModel backdrop = backdrop_from_border(img);
+  const cv::Mat dark = object_pixels(img, backdrop) == 255;
+  ASSERT_GT(cv::countNonZero(dark & truth), 0.2 * cv::countNonZero(truth));  // the dark half
+  ASSERT_LT(cv::countNonZero(dark & truth), 0.8 * cv::countNonZero(truth));
+  const cv::Mat mask = backdrop_mask(img, backdrop, backdrop_params());
+  EXPECT_GT(iou(mask, truth), 0.95);
 }
 
 // A shadow with nothing in the frame to cast it (an operator's arm over the kiosk) ends in a
