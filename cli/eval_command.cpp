@@ -167,10 +167,12 @@ void add_eval_command(CLI::App& app) {
                   "parts of every kiosk capture switched off, to see what each costs: " +
                       join(synth::kiosk_part_names()) + " (comma-separated)")
       ->delimiter(',');
-  cmd->add_option("--neutral", args->neutral,
-                  "every object of the kiosk captures painted in the paper's own colour times this "
-                  "share (0..1; needs --capture kiosk): what the colour test cannot tell from a "
-                  "shadow")
+  cmd->add_option(
+         "--neutral", args->neutral,
+         "every object of the kiosk captures painted in the paper's own colour times this "
+         "share (0..1.25, above 1 whiter than the paper; needs --capture kiosk): what the colour "
+         "test cannot tell from a "
+         "shadow")
       ->capture_default_str();
   cmd->add_option("--set", args->sets, "a pipeline parameter KEY=VALUE for every run (repeatable)")
       ->expected(1)

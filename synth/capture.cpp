@@ -145,17 +145,17 @@ KioskCapture without(KioskCapture k, const std::vector<std::string>& parts) {
 }
 
 void check_paper_share(double share) {
-  if (!(share > 0 && share <= 1))
-    throw Error(ErrorKind::usage, "the paper-colour share must be in (0, 1]");
+  if (!(share > 0 && share <= max_paper_share))
+    throw Error(ErrorKind::usage, "the paper-colour share must be in (0, 1.25]");
 }
 
 Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share) {
   check_paper_share(share);
   Scene out = scene;
   out.albedo = scene.albedo.clone();
-  const cv::Vec3f paint(static_cast<float>(kiosk.paper[0] * share),
-                        static_cast<float>(kiosk.paper[1] * share),
-                        static_cast<float>(kiosk.paper[2] * share));
+  const cv::Vec3f paint(static_cast<float>(std::min(1.0, kiosk.paper[0] * share)),
+                        static_cast<float>(std::min(1.0, kiosk.paper[1] * share)),
+                        static_cast<float>(std::min(1.0, kiosk.paper[2] * share)));
   out.albedo.setTo(cv::Scalar(paint[0], paint[1], paint[2]), scene.mask);
   return out;
 }

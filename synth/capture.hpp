@@ -57,9 +57,11 @@ const std::vector<std::string>& kiosk_part_names();
 KioskCapture without(KioskCapture k, const std::vector<std::string>& parts);
 
 // The scene with every object painted in the kiosk paper's own colour times `share` (0 < share
-// <= 1): white, grey or black on paper of its chromaticity, which the backdrop outline's colour
-// test cannot tell from a shadow. Only the albedo changes; kiosk_capture renders it. Throws
-// Error(usage) for a share outside (0, 1] (check_paper_share).
+// <= max_paper_share, each channel at most 1): white, grey or black on paper of its
+// chromaticity, which the backdrop outline's colour test cannot tell from a shadow, or above 1 a
+// white brighter than the paper. Only the albedo changes; kiosk_capture renders it. Throws
+// Error(usage) for a share outside (0, max_paper_share] (check_paper_share).
+inline constexpr double max_paper_share = 1.25;
 Scene in_paper_colour(const Scene& scene, const KioskCapture& kiosk, double share);
 void check_paper_share(double share);
 

@@ -110,7 +110,7 @@ TEST(EvalCli, ObjectsInThePapersOwnColour) {
   const std::string csv = test::read_file(out / "eval.csv");
   EXPECT_NE(csv.find("two-colour-dome,color-sfs,0."), std::string::npos) << csv;  // a model
   EXPECT_NE(csv.find(",kiosk,0.99"), std::string::npos) << csv;  // footprint IoU ~0.996
-  // A share outside (0, 1], or the clean capture (the paper there is white), is usage.
+  // A share outside (0, 1.25], or the clean capture (the paper there is white), is usage.
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"--capture", "kiosk", "--neutral", "1.5"},
         std::vector<std::string>{"--neutral", "0.5"}}) {
