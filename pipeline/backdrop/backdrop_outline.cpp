@@ -62,7 +62,7 @@ cv::Mat object_pixels_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
 cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop,
                          const Params& params) {
   const cv::Mat pixels = object_pixels_of(bgr, smooth, backdrop);
-  cv::Mat mask = pixels == test_object;
+  cv::Mat mask = pixels >= test_level;
   const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   const cv::Mat k5 = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, k3);
@@ -105,7 +105,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
     for (int col = 0; col < mask.cols; ++col) {
       if (!m[col] || in[col]) continue;
       if (colour_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col), backdrop,
-                      edge_spread) != test_object)
+                      edge_spread) < test_level)
         m[col] = 0;
     }
   }
@@ -123,7 +123,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
         cv::drawContours(mask, contours, static_cast<int>(i), cv::Scalar(0), cv::FILLED);
     }
   }
-  return with_neutral_objects(mask, pixels, bgr, smooth, backdrop, params, min_area);
+  return with_neutral_objects(mask, pixels, bgr, backdrop, params, min_area);
 }
 
 }  // namespace

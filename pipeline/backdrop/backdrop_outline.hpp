@@ -12,11 +12,12 @@
 
 namespace shadescan {
 
-// 255 where a pixel is object: its chromaticity is away from the backdrop's by more than the
-// paper's texture and the noise explain, or it is clearly brighter than the backdrop there (a
-// white object on grey paper), or darker than any shadow (a black object); 128 where it is
-// darker than the backdrop but of its colour (a shadow, or an object's dark rim); 0 for
-// backdrop. CV_8U, bgr's size.
+// 255 where a pixel is object by its colour: its chromaticity is away from the backdrop's by
+// more than the paper's texture and the noise explain; 192 where it is object by its level, of
+// the backdrop's colour but clearly brighter than the backdrop there (a white object on grey
+// paper) or darker than any shadow (a black object); 128 where it is darker than the backdrop
+// but of its colour (a shadow, or an object's dark rim); 0 for backdrop (colour_test.hpp's
+// classes). CV_8U, bgr's size.
 cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop);
 
 // object_pixels cleaned: specks opened away, small gaps closed, holes filled that are smaller

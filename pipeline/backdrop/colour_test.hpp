@@ -24,7 +24,11 @@ inline constexpr float uncertain_below = 0.9f;
 // A single pixel's chromaticity spreads about this much more than the 3x3 mean's.
 inline constexpr float edge_spread = 2.0f;
 
-inline constexpr unsigned char test_object = 255, test_dim = 128, test_backdrop = 0;
+// test_object: of another colour than the backdrop; test_level: of its colour, but darker than
+// any shadow or brighter than the paper (object too); test_dim: of its colour and darker, as a
+// shadow is; test_backdrop. Object is test_level and above.
+inline constexpr unsigned char test_object = 255, test_level = 192, test_dim = 128,
+                               test_backdrop = 0;
 
 // What the chroma floor is a share of. `lit`, the frame's test: the lit backdrop's sum, so that a
 // shadow keeps the tolerance the lit paper has (its chromaticity errs by more than the lit
@@ -49,7 +53,7 @@ inline bool chroma_differs(const cv::Vec3b& p, float sum, float lit, const cv::V
   return db * db + dg * dg > scaled * scaled;
 }
 
-// 255 object, 128 darker than the backdrop but of its colour, 0 backdrop. `p` is the 3x3 mean,
+// The pixel's class: test_object, test_level, test_dim or test_backdrop. `p` is the 3x3 mean,
 // `expected` the backdrop's brightness here (mean of B, G, R), `ref` its chromaticity here.
 // `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border was measured on).
 inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
@@ -62,8 +66,10 @@ inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::V
   // frame whose backdrop reads within the noise of black (a lens cap, the lamp off, a camera's
   // black frames at start) every pixel would be object.
   const float darkest = darkest_shadow * lit > 3 * noise ? darkest_shadow * lit : 0.0f;
-  if (sum < darkest || sum > lit * (1 + brighter) + 9 * noise) return test_object;
-  if (chroma_differs(p, sum, lit, ref, backdrop, spread, floor)) return test_object;
+  const bool differs = chroma_differs(p, sum, lit, ref, backdrop, spread, floor);
+  if (sum < darkest || sum > lit * (1 + brighter) + 9 * noise)
+    return differs ? test_object : test_level;
+  if (differs) return test_object;
   return sum < uncertain_below * lit ? test_dim : test_backdrop;
 }
 

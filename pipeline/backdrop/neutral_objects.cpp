@@ -30,29 +30,30 @@ constexpr float any_paper = 0.0f;
 // or brighter than the paper), and the rest of it, dim like a shadow, was left out.
 constexpr double neutral_chroma = 0.2;
 
-// The mask's objects (255) of the paper's own colour, by neutral_chroma; `smooth` the 3x3 mean
-// the colour test reads.
-cv::Mat neutral_components(const cv::Mat& mask, const cv::Mat& smooth,
-                           const BackdropModel& backdrop) {
+// The mask's objects (255) of the paper's own colour, by neutral_chroma: `pixels` the colour
+// test's classes. Empty when there are too few pixels of the paper's colour for one.
+cv::Mat neutral_components(const cv::Mat& mask, const cv::Mat& pixels, double min_area) {
+  const cv::Mat level = pixels == test_level;
+  // A frame of coloured objects (nearly all) has a few such pixels (highlights, the darkest
+  // rims): far fewer than one neutral object of the least area needs.
+  if (cv::countNonZero(level) < (1 - neutral_chroma) * min_area) return {};
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  std::vector<int> differing(static_cast<std::size_t>(count), 0);
+  std::vector<int> coloured(static_cast<std::size_t>(count), 0);
   for (int y = 0; y < mask.rows; ++y) {
     const auto* l = labels.ptr<int>(y);
-    const auto* p = smooth.ptr<cv::Vec3b>(y);
-    const auto* expected = backdrop.brightness.ptr<float>(y);
-    for (int x = 0; x < mask.cols; ++x) {
-      if (l[x] == 0) continue;
-      const float sum = float(p[x][0]) + p[x][1] + p[x][2];
-      if (chroma_differs(p[x], sum, 3 * expected[x], backdrop_chroma_at(backdrop, y, x), backdrop,
-                         1, ChromaFloor::lit))
-        ++differing[l[x]];
-    }
+    const auto* c = pixels.ptr<unsigned char>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (l[x] != 0 && c[x] == test_object) ++coloured[l[x]];
   }
-  std::vector<unsigned char> neutral(differing.size(), 0);
-  for (int label = 1; label < count; ++label)
+  std::vector<unsigned char> neutral(coloured.size(), 0);
+  bool any = false;
+  for (int label = 1; label < count; ++label) {
     neutral[label] =
-        differing[label] < neutral_chroma * stats.at<int>(label, cv::CC_STAT_AREA) ? 255 : 0;
+        coloured[label] < neutral_chroma * stats.at<int>(label, cv::CC_STAT_AREA) ? 255 : 0;
+    any = any || neutral[label] != 0;
+  }
+  if (!any) return {};
   cv::Mat out(mask.size(), CV_8U);
   for (int y = 0; y < mask.rows; ++y) {
     const auto* l = labels.ptr<int>(y);
@@ -95,19 +96,17 @@ std::vector<double> sharp_shares(const cv::Mat& parts, int count, const cv::Mat&
 }  // namespace
 
 cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const cv::Mat& bgr,
-                             const cv::Mat& smooth, const BackdropModel& backdrop,
-                             const Params& params, double min_area) {
+                             const BackdropModel& backdrop, const Params& params, double min_area) {
   CV_Assert(mask.type() == CV_8U && pixels.type() == CV_8U && bgr.type() == CV_8UC3 &&
-            smooth.type() == CV_8UC3 && mask.size() == bgr.size() && pixels.size() == bgr.size() &&
-            smooth.size() == bgr.size());
+            mask.size() == bgr.size() && pixels.size() == bgr.size());
   // An object of the paper's colour the mask holds in part (its darkest or brightest pixels) is
   // looked at whole, with the dim rest of it.
-  const cv::Mat neutral = neutral_components(mask, smooth, backdrop);
-  const cv::Mat coloured = mask & ~neutral;
+  const cv::Mat neutral = neutral_components(mask, pixels, min_area);
+  const cv::Mat coloured = neutral.empty() ? mask : mask & ~neutral;
   cv::Mat candidate = (pixels != test_backdrop) & ~mask;
   cv::morphologyEx(candidate, candidate, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
-  candidate |= neutral;
+  if (!neutral.empty()) candidate |= neutral;
   cv::Mat labels, stats, centroids;
   const int count =
       cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 8, CV_32S);

@@ -15,14 +15,13 @@
 namespace shadescan {
 
 // mask (CV_8U, 255 object) with the neutral objects added: in each region of at least min_area
-// px that the colour test calls dim or object (`pixels`, its 255 / 128 / 0 per pixel; the mask's
-// own objects of the paper's colour included, found by their brightness alone), more than 3 px
+// px that the colour test calls dim or object (`pixels`, its classes, colour_test.hpp; the mask's
+// own objects of the paper's colour included, found by their level alone), more than 3 px
 // from every coloured object of the mask, the parts the paper's outline (find_outline, params'
 // Canny) closes within it, of at least min_area px, at least a fifth of whose outline is a sharp
-// step (sharp_step.hpp, onto paper of any brightness). bgr is the frame (CV_8UC3), smooth its 3x3
-// mean, backdrop its model.
+// step (sharp_step.hpp, onto paper of any brightness). bgr is the frame (CV_8UC3), backdrop its
+// model.
 cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const cv::Mat& bgr,
-                             const cv::Mat& smooth, const BackdropModel& backdrop,
-                             const Params& params, double min_area);
+                             const BackdropModel& backdrop, const Params& params, double min_area);
 
 }  // namespace shadescan

@@ -36,7 +36,7 @@ cv::Mat with_rim_bands(const cv::Mat& mask, const cv::Mat& bgr, const cv::Mat& s
     s = looked_at;
     if (colour_test(smooth.at<cv::Vec3b>(y, x), backdrop.brightness.at<float>(y, x),
                     backdrop_chroma_at(backdrop, y, x), backdrop, 1,
-                    ChromaFloor::pixel) != test_object)
+                    ChromaFloor::pixel) < test_level)
       return;
     s = in_band;
     next.emplace_back(x, y);

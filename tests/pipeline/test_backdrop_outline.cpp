@@ -226,7 +226,7 @@ TEST(BackdropOutline, ADarkGreyObjectIsFoundWhole) {
   cv::circle(truth, {320, 240}, 100, cv::Scalar(255), cv::FILLED);
   const cv::Mat img = neutral_scene(0.3, 0.8);
   const BackdropModel backdrop = backdrop_from_border(img);
-  const cv::Mat dark = object_pixels(img, backdrop) == 255;
+  const cv::Mat dark = object_pixels(img, backdrop) >= 192;  // object: of another colour or level
   ASSERT_GT(cv::countNonZero(dark & truth), 0.2 * cv::countNonZero(truth));  // the dark half
   ASSERT_LT(cv::countNonZero(dark & truth), 0.8 * cv::countNonZero(truth));
   const cv::Mat mask = backdrop_mask(img, backdrop, backdrop_params());
