@@ -10,8 +10,8 @@
 namespace shadescan {
 namespace {
 
-// How far a dim region must stay from the mask to be free-standing: a shadow, or the shaded
-// side, of an object the colour test found touches it.
+// How far a dim region must stay from the mask's coloured objects to be free-standing: a shadow,
+// or the shaded side, of such an object touches it.
 constexpr int apart = 3;
 // Around a region, the paper's outline is looked for this far (px) beyond its bounds.
 constexpr int margin = 8;
@@ -25,8 +25,8 @@ constexpr double sharp_outline = 0.2;
 // of lit paper there left no neutral object of the kiosk renders a sharp pixel.
 constexpr float any_paper = 0.0f;
 
-// An object the colour test found of the paper's own colour: fewer than this share of its pixels
-// differ from the paper in chromaticity (it was found by its brightness, darker than any shadow
+// An object the mask holds of the paper's own colour: fewer than this share of its pixels are of
+// another colour (test_object); it was found by its level (test_level: darker than any shadow,
 // or brighter than the paper), and the rest of it, dim like a shadow, was left out.
 constexpr double neutral_chroma = 0.2;
 
