@@ -18,6 +18,7 @@ foreach(src ${camera_tests})
   endif()
   # The tests encode their frames with OpenCV; the project itself decodes with the codec libraries.
   target_link_libraries(camera_${name} PRIVATE shadescan_camera opencv_imgcodecs shadescan_warnings)
+  target_include_directories(camera_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(name STREQUAL "test_libcamera_session")
     target_link_libraries(camera_${name} PRIVATE PkgConfig::LIBCAMERA)  # drives a session itself
   endif()

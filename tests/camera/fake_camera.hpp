@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/temp_dir.hpp"
+
 namespace shadescan::test {
 
 inline const char* kFakeVariables[] = {
@@ -56,32 +58,13 @@ inline std::string device_for_test() {
   return std::string{"/dev/video-fake-"} + info->test_suite_name() + "-" + info->name();
 }
 
-// A folder of frames, removed with the test (also when an assertion ends it early).
-class FramesDir {
- public:
-  explicit FramesDir(std::filesystem::path dir) : dir_(std::move(dir)) {}
-  ~FramesDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
-  FramesDir(const FramesDir&) = delete;
-  FramesDir& operator=(const FramesDir&) = delete;
-  std::string string() const { return dir_.string(); }
-
- private:
-  std::filesystem::path dir_;
-};
-
-// A folder of uniformly coloured PNGs: the colour survives YUYV/MJPEG round trips measurably.
-inline FramesDir make_frames(const std::string& name, const cv::Scalar& bgr, int count = 3) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("shadescan-cam-" + std::to_string(getpid()) + "-" + name);
-  std::filesystem::create_directories(dir);
+// Uniformly coloured PNGs in dir (a TempDir's, removed with the test): the colour survives
+// YUYV/MJPEG round trips measurably.
+inline void make_frames(const std::filesystem::path& dir, const cv::Scalar& bgr, int count = 3) {
   for (int i = 0; i < count; ++i) {
     cv::Mat image(480, 640, CV_8UC3, bgr);
     cv::imwrite((dir / ("frame" + std::to_string(i) + ".png")).string(), image);
   }
-  return FramesDir(dir);
 }
 
 // Polls pred every 5 ms until it holds or the limit passes (a hang guard, not a timing check).

@@ -51,8 +51,10 @@ class Grab : public ::testing::Test {
 
 TEST_F(Grab, OneFrameOfTheFakeCameraAfterItsExposureSettles) {
   const std::string device = test::device_for_test();
-  const test::FramesDir frames = test::make_frames("grab", cv::Scalar(40, 120, 200));
-  test::FakeScript script({{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_FRAMES", frames.string()}});
+  const test::TempDir frames;
+  test::make_frames(frames.path(), cv::Scalar(40, 120, 200));
+  test::FakeScript script(
+      {{"FAKEV4L2_DEVICE", device}, {"FAKEV4L2_FRAMES", frames.path().string()}});
   const fs::path out = work / "backdrop.png";
   const GrabRun run = grab("--device " + device + " -o " + out.string());
   ASSERT_EQ(run.status, 0) << run.output;
@@ -67,10 +69,11 @@ TEST_F(Grab, OneFrameOfTheFakeCameraAfterItsExposureSettles) {
 }
 
 TEST_F(Grab, TheFirstFrameOfAReplayConfiguration) {
-  const test::FramesDir frames = test::make_frames("grab-replay", cv::Scalar(10, 20, 30), 2);
+  const test::TempDir frames;
+  test::make_frames(frames.path(), cv::Scalar(10, 20, 30), 2);
   const fs::path config = work / "shadescan.toml";
   // Its background is missing: grab is how it is made, so it must not need it.
-  std::ofstream(config) << "[source]\nkind = \"replay\"\npath = \"" << frames.string()
+  std::ofstream(config) << "[source]\nkind = \"replay\"\npath = \"" << frames.path().string()
                         << "\"\n[pipeline]\nbackground = \"" << (work / "none.png").string()
                         << "\"\n";
   const fs::path out = work / "first.png";

@@ -42,9 +42,10 @@ class V4l2SourceTest : public ::testing::Test {
 cv::Scalar mean_of(const Frame& frame) { return cv::mean(frame.bgr); }
 
 TEST_F(V4l2SourceTest, YuyvIsNegotiatedAndKeepsColours) {
-  const auto frames_dir = test::make_frames("yuyv", cv::Scalar(40, 120, 200));
+  const test::TempDir frames_dir;
+  test::make_frames(frames_dir.path(), cv::Scalar(40, 120, 200));
   FakeScript script(
-      {{"FAKEV4L2_DEVICE", options.device}, {"FAKEV4L2_FRAMES", frames_dir.string()}});
+      {{"FAKEV4L2_DEVICE", options.device}, {"FAKEV4L2_FRAMES", frames_dir.path().string()}});
   options.format = "yuyv";
   options.width = 640;
   options.height = 480;
@@ -66,9 +67,10 @@ TEST_F(V4l2SourceTest, YuyvIsNegotiatedAndKeepsColours) {
 
 TEST_F(V4l2SourceTest, MjpegWithoutHuffmanTablesIsDecoded) {
   // The fake strips DHT from its MJPEG frames, as UVC cameras do.
-  const auto frames_dir = test::make_frames("mjpeg", cv::Scalar(200, 60, 30));
+  const test::TempDir frames_dir;
+  test::make_frames(frames_dir.path(), cv::Scalar(200, 60, 30));
   FakeScript script(
-      {{"FAKEV4L2_DEVICE", options.device}, {"FAKEV4L2_FRAMES", frames_dir.string()}});
+      {{"FAKEV4L2_DEVICE", options.device}, {"FAKEV4L2_FRAMES", frames_dir.path().string()}});
   options.format = "mjpeg";
   auto source = make_v4l2_source(options);
   const auto frames = take(*source, 3);
@@ -94,9 +96,10 @@ TEST_F(V4l2SourceTest, DriverAdjustedSizeIsAccepted) {
 }
 
 TEST_F(V4l2SourceTest, AutoFallsBackToGrey) {
-  const auto frames_dir = test::make_frames("grey", cv::Scalar(10, 100, 250));
+  const test::TempDir frames_dir;
+  test::make_frames(frames_dir.path(), cv::Scalar(10, 100, 250));
   FakeScript script({{"FAKEV4L2_DEVICE", options.device},
-                     {"FAKEV4L2_FRAMES", frames_dir.string()},
+                     {"FAKEV4L2_FRAMES", frames_dir.path().string()},
                      {"FAKEV4L2_FORMATS", "grey"}});
   auto source = make_v4l2_source(options);
   const auto frames = take(*source, 2);

@@ -104,9 +104,21 @@ TEST(EvalCli, KioskPartsSwitchedOffAndFootprintPictures) {
 TEST(EvalCli, ObjectsInThePapersOwnColour) {
   TempDir dir;
   const auto out = dir / "results";
-  const auto r = run_shadescan({"eval", "--scenes", "two-colour-dome", "--modes", "color-sfs",
-                                "--capture", "kiosk", "--neutral", "0.55", "--out", out.string()});
+  const auto r =
+      run_shadescan({"eval", "--scenes", "two-colour-dome", "--modes", "color-sfs", "--capture",
+                     "kiosk", "--neutral", "0.55", "--pictures", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The dome (teal and orange of its own) is painted in the paper's chromaticity: on either half
+  // the same as on the paper in the corner.
+  const cv::Mat picture = cv::imread((out / "pictures" / "two-colour-dome-kiosk.png").string());
+  ASSERT_FALSE(picture.empty());
+  const auto chroma = [&](int x, int y) {
+    const cv::Scalar m = cv::mean(picture(cv::Rect(x - 2, y - 2, 5, 5)));
+    const double sum = m[0] + m[1] + m[2];
+    return cv::Vec2d(m[0] / sum, m[1] / sum);
+  };
+  for (const cv::Point at : {cv::Point(260, 200), cv::Point(380, 280)})
+    EXPECT_LT(cv::norm(chroma(at.x, at.y) - chroma(20, 20)), 0.01) << at;
   const std::string csv = test::read_file(out / "eval.csv");
   EXPECT_NE(csv.find("two-colour-dome,color-sfs,0."), std::string::npos) << csv;  // a model
   EXPECT_NE(csv.find(",kiosk,0.99"), std::string::npos) << csv;  // footprint IoU ~0.996
