@@ -19,3 +19,10 @@ shadescan_library(shadescan_pipeline
           backdrop/neutral_objects.cpp
   PUBLIC shadescan_base opencv_core opencv_imgproc
   PRIVATE CGAL::CGAL)
+# The loops over every pixel (the colour test, the backdrop's surface, the shading's clamps)
+# vectorise only where a comparison may be taken as not trapping: the project reads no
+# floating-point exception flags, and no result changes by a bit. Not for the CGAL file, whose
+# exact predicates rest on the rounding mode.
+get_target_property(pipeline_sources shadescan_pipeline SOURCES)
+list(FILTER pipeline_sources EXCLUDE REGEX "mesh_cgal\\.cpp$")
+set_source_files_properties(${pipeline_sources} PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

@@ -47,14 +47,29 @@ cv::Mat three_by_three_mean(const cv::Mat& bgr) {
 
 cv::Mat object_pixels_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop) {
   CV_Assert(bgr.type() == CV_8UC3 && backdrop.brightness.size() == bgr.size());
+  const ColourTest test(backdrop, 1);
+  // One plane a channel: the loop below then reads each with unit stride and vectorises (this
+  // file is built without trapping maths, which would keep the comparisons from it).
+  cv::Mat planes[3];
+  cv::split(smooth, planes);
   cv::Mat out(bgr.size(), CV_8U);
+  const bool one_chroma = backdrop.chroma_map.empty();
+  const float ref_b = backdrop.chroma[0], ref_g = backdrop.chroma[1];
+  const int cols = bgr.cols;  // in a local: a store through `o` could otherwise change it
   for (int row = 0; row < bgr.rows; ++row) {
-    const auto* p = smooth.ptr<cv::Vec3b>(row);
+    const auto* b = planes[0].ptr<unsigned char>(row);
+    const auto* g = planes[1].ptr<unsigned char>(row);
+    const auto* r = planes[2].ptr<unsigned char>(row);
     const auto* expected = backdrop.brightness.ptr<float>(row);
     auto* o = out.ptr<unsigned char>(row);
-    for (int col = 0; col < bgr.cols; ++col)
-      o[col] =
-          colour_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col), backdrop, 1);
+    if (one_chroma) {
+      for (int col = 0; col < cols; ++col)
+        o[col] = test(b[col], g[col], r[col], expected[col], ref_b, ref_g);
+    } else {
+      const auto* ref = backdrop.chroma_map.ptr<cv::Vec2f>(row);
+      for (int col = 0; col < cols; ++col)
+        o[col] = test(b[col], g[col], r[col], expected[col], ref[col][0], ref[col][1]);
+    }
   }
   return out;
 }
@@ -97,6 +112,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
   // onto the backdrop: the mask's edge pixels must be object on their own as well.
   cv::Mat inner;
   cv::erode(mask, inner, k3);
+  const ColourTest edge_test(backdrop, edge_spread);
   for (int row = 0; row < mask.rows; ++row) {
     const auto* p = bgr.ptr<cv::Vec3b>(row);
     const auto* expected = backdrop.brightness.ptr<float>(row);
@@ -104,8 +120,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
     auto* m = mask.ptr<unsigned char>(row);
     for (int col = 0; col < mask.cols; ++col) {
       if (!m[col] || in[col]) continue;
-      if (colour_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col), backdrop,
-                      edge_spread) < test_level)
+      if (edge_test(p[col], expected[col], backdrop_chroma_at(backdrop, row, col)) < test_level)
         m[col] = 0;
     }
   }

@@ -37,41 +37,60 @@ inline constexpr unsigned char test_object = 255, test_level = 192, test_dim = 1
 // to the paper's colour and, in the dark of a cast shadow, noise too.
 enum class ChromaFloor { lit, pixel };
 
-// True when the 3x3 mean `p` (its B + G + R `sum`) is away from the backdrop's chromaticity `ref`
-// by more than the paper's tint and the noise explain, `lit` the backdrop's sum there. Written
-// without divisions: |(B, G) / S - ref| > tolerance is |(B, G) - ref S| > tolerance S.
-inline bool chroma_differs(const cv::Vec3b& p, float sum, float lit, const cv::Vec2f& ref,
-                           const BackdropModel& backdrop, float spread, ChromaFloor floor) {
-  // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
-  // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
-  // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
-  const float noisy = 4 * backdrop.chroma_noise * std::max(sum, lit);
-  const float scaled =
-      spread * (floor == ChromaFloor::lit ? std::max(chroma_floor * std::max(sum, lit), noisy)
-                                          : std::max(chroma_floor * sum, noisy));
-  const float db = p[0] - ref[0] * sum, dg = p[1] - ref[1] * sum;
-  return db * db + dg * dg > scaled * scaled;
-}
+// The test's terms that depend on the backdrop and the tolerance only, worked out once a frame:
+// the test runs on every pixel, and a loop over plain floats is one the compiler vectorises.
+struct ColourTest {
+  ColourTest(const BackdropModel& backdrop, float spread, ChromaFloor floor = ChromaFloor::lit)
+      : noise(std::max(1.0f, backdrop.noise)),
+        noisy(4 * backdrop.chroma_noise),
+        spread(spread),
+        floor(floor) {}
 
-// The pixel's class: test_object, test_level, test_dim or test_backdrop. `p` is the 3x3 mean,
-// `expected` the backdrop's brightness here (mean of B, G, R), `ref` its chromaticity here.
-// `spread` scales the chromaticity tolerance (1 for the 3x3 mean the border was measured on).
-inline unsigned char colour_test(const cv::Vec3b& p, float expected, const cv::Vec2f& ref,
-                                 const BackdropModel& backdrop, float spread,
-                                 ChromaFloor floor = ChromaFloor::lit) {
-  const float noise = std::max(1.0f, backdrop.noise);
-  const float sum = float(p[0]) + p[1] + p[2];
-  const float lit = 3 * expected;  // the backdrop's sum here
-  // "Darker than any shadow" needs a backdrop bright enough to tell a shadow from black: in a
-  // frame whose backdrop reads within the noise of black (a lens cap, the lamp off, a camera's
-  // black frames at start) every pixel would be object.
-  const float darkest = darkest_shadow * lit > 3 * noise ? darkest_shadow * lit : 0.0f;
-  const bool differs = chroma_differs(p, sum, lit, ref, backdrop, spread, floor);
-  if (sum < darkest || sum > lit * (1 + brighter) + 9 * noise)
-    return differs ? test_object : test_level;
-  if (differs) return test_object;
-  return sum < uncertain_below * lit ? test_dim : test_backdrop;
-}
+  // True when the 3x3 mean (b, g, its B + G + R `sum`) is away from the backdrop's chromaticity
+  // (ref_b, ref_g) by more than the paper's tint and the noise explain, `lit` the backdrop's sum
+  // there. Written without divisions: |(B, G) / S - ref| > tolerance is
+  // |(B, G) - ref S| > tolerance S.
+  bool chroma_differs(float b, float g, float sum, float lit, float ref_b, float ref_g) const {
+    // The border measured the chromaticity's spread on the lit backdrop; a dimmer pixel's (a
+    // shadow's) is noisier in proportion, as the same sensor noise is a larger share of it: the
+    // tolerance times S is the lit backdrop's tolerance times the larger of S and the lit sum.
+    const float brighter_of = std::max(sum, lit);
+    const float scaled =
+        spread * std::max(chroma_floor * (floor == ChromaFloor::lit ? brighter_of : sum),
+                          noisy * brighter_of);
+    const float db = b - ref_b * sum, dg = g - ref_g * sum;
+    return db * db + dg * dg > scaled * scaled;
+  }
+
+  // The pixel's class: test_object, test_level, test_dim or test_backdrop. (b, g, r) is the 3x3
+  // mean, `expected` the backdrop's brightness here (mean of B, G, R), (ref_b, ref_g) its
+  // chromaticity here.
+  unsigned char operator()(float b, float g, float r, float expected, float ref_b,
+                           float ref_g) const {
+    const float sum = b + g + r;
+    const float lit = 3 * expected;  // the backdrop's sum here
+    // "Darker than any shadow" needs a backdrop bright enough to tell a shadow from black: in a
+    // frame whose backdrop reads within the noise of black (a lens cap, the lamp off, a
+    // camera's black frames at start) every pixel would be object.
+    const float darkest = darkest_shadow * lit > 3 * noise ? darkest_shadow * lit : 0.0f;
+    const bool differs = chroma_differs(b, g, sum, lit, ref_b, ref_g);
+    // Bitwise, not short-circuit: no branch, so that the loop over a row vectorises.
+    const bool level = (sum < darkest) | (sum > lit * (1 + brighter) + 9 * noise);
+    const bool dim = sum < uncertain_below * lit;
+    unsigned char out = dim ? test_dim : test_backdrop;
+    out = level ? test_level : out;
+    return differs ? test_object : out;
+  }
+
+  unsigned char operator()(const cv::Vec3b& p, float expected, const cv::Vec2f& ref) const {
+    return (*this)(p[0], p[1], p[2], expected, ref[0], ref[1]);
+  }
+
+  float noise;  // the backdrop's brightness noise, at least a grey level
+  float noisy;  // the chromaticity tolerance the noise alone gives, a share of the sum
+  float spread;
+  ChromaFloor floor;
+};
 
 // The backdrop's chromaticity at (row, col): one for the frame, or the reference frame's own.
 inline cv::Vec2f backdrop_chroma_at(const BackdropModel& backdrop, int row, int col) {

@@ -30,6 +30,15 @@ constexpr float any_paper = 0.0f;
 // or brighter than the paper), and the rest of it, dim like a shadow, was left out.
 constexpr double neutral_chroma = 0.2;
 
+// The 8-connected components of `mask` (CV_32S labels, 0 the background) and their areas and
+// boxes. Grana's labelling, not OpenCV 4.6's default (Spaghetti): the same labels and statistics,
+// but the default spends ~1.1 of its 1.3 ms at 640x480 on the statistics, and this runs on
+// every frame.
+int components_with_stats(const cv::Mat& mask, cv::Mat& labels, cv::Mat& stats) {
+  cv::Mat centroids;
+  return cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S, cv::CCL_GRANA);
+}
+
 // The mask's objects (255) of the paper's own colour, by neutral_chroma: `pixels` the colour
 // test's classes. Empty when there are too few pixels of the paper's colour for one.
 cv::Mat neutral_components(const cv::Mat& mask, const cv::Mat& pixels, double min_area) {
@@ -37,8 +46,8 @@ cv::Mat neutral_components(const cv::Mat& mask, const cv::Mat& pixels, double mi
   // A frame of coloured objects (nearly all) has a few such pixels (highlights, the darkest
   // rims): far fewer than one neutral object of the least area needs.
   if (cv::countNonZero(level) < (1 - neutral_chroma) * min_area) return {};
-  cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  cv::Mat labels, stats;
+  const int count = components_with_stats(mask, labels, stats);
   std::vector<int> coloured(static_cast<std::size_t>(count), 0);
   for (int y = 0; y < mask.rows; ++y) {
     const auto* l = labels.ptr<int>(y);
@@ -107,9 +116,8 @@ cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const c
   cv::morphologyEx(candidate, candidate, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
   if (!neutral.empty()) candidate |= neutral;
-  cv::Mat labels, stats, centroids;
-  const int count =
-      cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 8, CV_32S);
+  cv::Mat labels, stats;
+  const int count = components_with_stats(candidate, labels, stats);
   std::vector<char> wanted(static_cast<std::size_t>(count), 0);
   bool any = false;
   for (int label = 1; label < count; ++label) {
@@ -152,9 +160,8 @@ cv::Mat with_neutral_objects(const cv::Mat& mask, const cv::Mat& pixels, const c
     // contact's soft one: where the lamp is near the lens it is the object alone, where the lamp
     // is off the axis it follows the shadow's penumbra too.
     const cv::Mat edged = find_outline(bgr(around), canny).mask & filled;
-    cv::Mat parts, part_stats, part_centroids;
-    const int part_count =
-        cv::connectedComponentsWithStats(edged, parts, part_stats, part_centroids, 8, CV_32S);
+    cv::Mat parts, part_stats;
+    const int part_count = components_with_stats(edged, parts, part_stats);
     const std::vector<double> share = sharp_shares(parts, part_count, bgr, around, backdrop);
     cv::Mat taken = out(around);
     for (int part = 1; part < part_count; ++part) {

@@ -29,29 +29,26 @@ cv::Mat with_rim_bands(const cv::Mat& mask, const cv::Mat& bgr, const cv::Mat& s
   // through the pixels the colour test with the pixel's own floor calls object, rim_reach steps.
   cv::Mat state = cv::Mat::zeros(bgr.size(), CV_8U);
   std::vector<cv::Point> layer, next, band;
+  const ColourTest own_floor(backdrop, 1, ChromaFloor::pixel);
   auto visit = [&](int x, int y) {
     if (x < 0 || y < 0 || x >= w || y >= h) return;
     unsigned char& s = state.at<unsigned char>(y, x);
     if (s != unseen || mask.at<unsigned char>(y, x) != 0) return;
     s = looked_at;
-    if (colour_test(smooth.at<cv::Vec3b>(y, x), backdrop.brightness.at<float>(y, x),
-                    backdrop_chroma_at(backdrop, y, x), backdrop, 1,
-                    ChromaFloor::pixel) < test_level)
+    if (own_floor(smooth.at<cv::Vec3b>(y, x), backdrop.brightness.at<float>(y, x),
+                  backdrop_chroma_at(backdrop, y, x)) < test_level)
       return;
     s = in_band;
     next.emplace_back(x, y);
   };
-  for (int y = 0; y < h; ++y) {
-    const auto* m = mask.ptr<unsigned char>(y);
-    const auto* up = y > 0 ? mask.ptr<unsigned char>(y - 1) : nullptr;
-    const auto* down = y + 1 < h ? mask.ptr<unsigned char>(y + 1) : nullptr;
-    for (int x = 0; x < w; ++x) {
-      // An outside pixel next to the mask is the search's first step.
-      if (m[x] != 0) continue;
-      if ((x > 0 && m[x - 1] != 0) || (x + 1 < w && m[x + 1] != 0) || (up && up[x] != 0) ||
-          (down && down[x] != 0))
-        visit(x, y);
-    }
+  {
+    // An outside pixel next to the mask (a 4-neighbour in it) is the search's first step.
+    cv::Mat grown;
+    cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}), {-1, -1}, 1,
+               cv::BORDER_CONSTANT, cv::Scalar(0));
+    std::vector<cv::Point> first;
+    cv::findNonZero(grown & ~mask, first);
+    for (const cv::Point& p : first) visit(p.x, p.y);
   }
   for (int step = 1; !next.empty(); ++step) {
     layer.swap(next);
