@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "base/frame_memory.hpp"
 #include "io/glb_file.hpp"
@@ -249,6 +250,35 @@ void BM_Reconstruct(benchmark::State& state) {
   state.SetLabel(p.mode);
 }
 
+// The daemon's shipped mode on what a kiosk camera delivers (the same dome, paper backdrop, lamp
+// off the axis, noise, JPEG): on such a frame the paints' search runs every k up to the most,
+// which the clean dome above never does.
+void BM_ReconstructKiosk(benchmark::State& state) {
+  const int height = static_cast<int>(state.range(0));
+  static const cv::Mat vga =
+      synth::kiosk_capture(scene(480), synth::kiosk_for("lettered-dome")).image;
+  static const cv::Mat hd =
+      synth::kiosk_capture(scene(1080), synth::kiosk_for("lettered-dome")).image;
+  const cv::Mat& image = height == 480 ? vga : hd;
+  Params p;
+  p.mode = "color-sfs";
+  for (auto _ : state) benchmark::DoNotOptimize(build_model(reconstruct(image, p)));
+  state.SetLabel(p.mode);
+}
+
+// The paints alone on that frame, at half its resolution (a pixel of each 2 x 2, as the solve's
+// grid takes it).
+void BM_SfsMaterialsKiosk(benchmark::State& state) {
+  const int height = static_cast<int>(state.range(0));
+  const synth::Scene kiosk = synth::kiosk_capture(scene(height), synth::kiosk_for("lettered-dome"));
+  cv::Mat grid, mask;
+  cv::resize(kiosk.image, grid, {}, 0.5, 0.5, cv::INTER_NEAREST);
+  cv::resize(kiosk.mask, mask, {}, 0.5, 0.5, cv::INTER_NEAREST);
+  std::size_t found = 0;
+  for (auto _ : state) found = segment_materials(grid, mask, MaterialOptions{}).chroma.size();
+  state.counters["materials"] = static_cast<double>(found);
+}
+
 // The least time of the repetitions is the cost of the code itself; the mean also holds whatever
 // else the machine was doing (a build on the other core, a CI neighbour).
 double least(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -282,6 +312,8 @@ BENCHMARK(BM_Reconstruct)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
     ->ComputeStatistics("min", least);
+BENCHMARK(BM_SfsMaterialsKiosk) SIZES;
+BENCHMARK(BM_ReconstructKiosk) SIZES;
 
 }  // namespace
 

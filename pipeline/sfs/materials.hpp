@@ -20,6 +20,9 @@ struct MaterialOptions {
   double tolerance = 0.03;  // chromaticity distance a material's pixels stay within
   int samples = 4096;       // object pixels sampled on a grid for the clustering
   std::uint64_t seed = 1;
+  // Each k tried on a quarter of the samples first, and on all of them only when it may pass:
+  // false tries every k on all (the answer the preview must agree with, for tests).
+  bool preview = true;
 };
 
 // k-means on the chromaticity of sampled object pixels bright enough for their chromaticity to

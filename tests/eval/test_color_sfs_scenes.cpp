@@ -10,6 +10,7 @@
 #include "pipeline/sfs/albedo.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/materials.hpp"
+#include "synth/capture.hpp"
 #include "synth/scene.hpp"
 
 namespace shadescan {
@@ -37,6 +38,29 @@ TEST(Materials, FindsEveryPaintOfThePatchesScene) {
   const Materials m = segment_materials(scene.image, scene.mask, {});
   EXPECT_EQ(m.chroma.size(), 7u);  // the orange base and six patches
   EXPECT_EQ(std::accumulate(m.pixels.begin(), m.pixels.end(), 0), cv::countNonZero(scene.mask));
+}
+
+TEST(Materials, ThePreviewOfEachKChangesNoPaint) {
+  // Through the kiosk camera no k leaves 99.5 % of the samples within the tolerance, and every
+  // k up to the most is tried; a quarter of the samples rules out the clear failures first. The
+  // paints must be those of the search on every sample, clean and through the camera.
+  MaterialOptions all;
+  all.preview = false;
+  std::size_t most = 0;
+  for (const char* name : {"lettered-dome", "patches", "vase", "two-objects", "two-colour-dome"}) {
+    const synth::Scene clean = synth::make_scene(name);
+    for (const synth::Scene& scene : {clean, synth::kiosk_capture(clean, synth::kiosk_for(name)),
+                                      synth::kiosk_capture(clean, synth::kiosk_for(name, 1))}) {
+      const Materials fast = segment_materials(scene.image, scene.mask, {});
+      const Materials full = segment_materials(scene.image, scene.mask, all);
+      ASSERT_EQ(fast.chroma.size(), full.chroma.size()) << name;
+      for (std::size_t c = 0; c < full.chroma.size(); ++c)
+        EXPECT_EQ(fast.chroma[c], full.chroma[c]) << name << " paint " << c;
+      EXPECT_EQ(cv::countNonZero(fast.label != full.label), 0) << name;
+      most = std::max(most, full.chroma.size());
+    }
+  }
+  EXPECT_EQ(most, 8u);  // some camera frame ran every k: the preview had k to rule out
 }
 
 TEST(Albedo, RecoversPaintsFromTheirBordersEvenOffTheTop) {
