@@ -38,6 +38,16 @@ const synth::Scene& scene(int height) {
   return height == 480 ? vga : hd;
 }
 
+// The same scene as a kiosk camera delivers it (paper backdrop, lamp off the axis, cast shadow,
+// noise, JPEG), rendered once.
+const synth::Scene& kiosk_scene(int height) {
+  static const synth::Scene vga =
+      synth::kiosk_capture(scene(480), synth::kiosk_for("lettered-dome"));
+  static const synth::Scene hd =
+      synth::kiosk_capture(scene(1080), synth::kiosk_for("lettered-dome"));
+  return height == 480 ? vga : hd;
+}
+
 }  // namespace
 
 const Reconstruction& reference(int height) {
@@ -68,12 +78,7 @@ void BM_Contour(benchmark::State& state) {
 // The backdrop outline on the kiosk camera's picture of the scene (border fit, classification,
 // clean-up, components, the edge at half coverage).
 void BM_BackdropContour(benchmark::State& state) {
-  const int height = static_cast<int>(state.range(0));
-  static const cv::Mat vga =
-      synth::kiosk_capture(scene(480), synth::kiosk_for("lettered-dome")).image;
-  static const cv::Mat hd =
-      synth::kiosk_capture(scene(1080), synth::kiosk_for("lettered-dome")).image;
-  const cv::Mat& image = height == 480 ? vga : hd;
+  const cv::Mat& image = kiosk_scene(static_cast<int>(state.range(0))).image;
   Params p;
   p.outline = "backdrop";
   p.max_objects = 0;
@@ -254,12 +259,7 @@ void BM_Reconstruct(benchmark::State& state) {
 // off the axis, noise, JPEG): on such a frame the paints' search runs every k up to the most,
 // which the clean dome above never does.
 void BM_ReconstructKiosk(benchmark::State& state) {
-  const int height = static_cast<int>(state.range(0));
-  static const cv::Mat vga =
-      synth::kiosk_capture(scene(480), synth::kiosk_for("lettered-dome")).image;
-  static const cv::Mat hd =
-      synth::kiosk_capture(scene(1080), synth::kiosk_for("lettered-dome")).image;
-  const cv::Mat& image = height == 480 ? vga : hd;
+  const cv::Mat& image = kiosk_scene(static_cast<int>(state.range(0))).image;
   Params p;
   p.mode = "color-sfs";
   for (auto _ : state) benchmark::DoNotOptimize(build_model(reconstruct(image, p)));
@@ -269,8 +269,7 @@ void BM_ReconstructKiosk(benchmark::State& state) {
 // The paints alone on that frame, at half its resolution (a pixel of each 2 x 2, as the solve's
 // grid takes it).
 void BM_SfsMaterialsKiosk(benchmark::State& state) {
-  const int height = static_cast<int>(state.range(0));
-  const synth::Scene kiosk = synth::kiosk_capture(scene(height), synth::kiosk_for("lettered-dome"));
+  const synth::Scene& kiosk = kiosk_scene(static_cast<int>(state.range(0)));
   cv::Mat grid, mask;
   cv::resize(kiosk.image, grid, {}, 0.5, 0.5, cv::INTER_NEAREST);
   cv::resize(kiosk.mask, mask, {}, 0.5, 0.5, cv::INTER_NEAREST);
