@@ -48,8 +48,8 @@ cv::Mat three_by_three_mean(const cv::Mat& bgr) {
 cv::Mat object_pixels_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop) {
   CV_Assert(bgr.type() == CV_8UC3 && backdrop.brightness.size() == bgr.size());
   const ColourTest test(backdrop, 1);
-  // One plane a channel: the loop below then reads each with unit stride and vectorises (this
-  // file is built without trapping maths, which would keep the comparisons from it).
+  // One plane a channel: the loop below then reads each with unit stride and vectorises (the
+  // pipeline is built without trapping maths, which would keep the comparisons from it).
   cv::Mat planes[3];
   cv::split(smooth, planes);
   cv::Mat out(bgr.size(), CV_8U);

@@ -86,9 +86,9 @@ struct ColourTest {
     return (*this)(p[0], p[1], p[2], expected, ref[0], ref[1]);
   }
 
-  float noise;  // the backdrop's brightness noise, at least a grey level
-  float noisy;  // the chromaticity tolerance the noise alone gives, a share of the sum
-  float spread;
+  float noise;   // the backdrop's brightness noise, at least a grey level
+  float noisy;   // the chromaticity tolerance the noise alone gives, a share of the sum
+  float spread;  // scales the chromaticity tolerance: 1 for the 3x3 mean the border measured
   ChromaFloor floor;
 };
 
