@@ -11,6 +11,7 @@
 #include "pipeline/backdrop/half_coverage.hpp"
 #include "pipeline/backdrop/neutral_objects.hpp"
 #include "pipeline/backdrop/rim_bands.hpp"
+#include "pipeline/backdrop/shaded_parts.hpp"
 
 namespace shadescan {
 namespace {
@@ -138,6 +139,7 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
         cv::drawContours(mask, contours, static_cast<int>(i), cv::Scalar(0), cv::FILLED);
     }
   }
+  mask = with_shaded_parts(mask, pixels, bgr, backdrop, params);
   return with_neutral_objects(mask, pixels, bgr, backdrop, params, min_area);
 }
 

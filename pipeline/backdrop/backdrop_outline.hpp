@@ -23,7 +23,9 @@ cv::Mat object_pixels(const cv::Mat& bgr, const BackdropModel& backdrop);
 // object_pixels cleaned: specks opened away, small gaps closed, holes filled that are smaller
 // than a tenth of min_object_area or mostly darker than the backdrop (a highlight, a patch of
 // the backdrop's colour painted on the object), and components smaller than min_object_area of
-// the frame dropped. A hole showing the lit backdrop is kept.
+// the frame dropped. A hole showing the lit backdrop is kept. Then the shaded sides of paints
+// near the paper's colour (with_shaded_parts) and the objects of the paper's own colour
+// (with_neutral_objects) are added.
 cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params);
 
 // The stage: backdrop_mask's objects (outline_from_mask), their edge then placed where they

@@ -76,5 +76,27 @@ TEST(EvalCapture, KioskRowsBesideCleanRowsWithTheirIou) {
   EXPECT_THROW(check_names(options), Error);
 }
 
+// Issue 9, part 2: the shaded side of a cream paint next to its cast shadow (the cow's white neck,
+// the elephant's legs under a lamp on the other side) was left out as shadow: 0.926 and 0.908 on
+// kiosk draw 2 before pipeline/backdrop/shaded_parts, 0.963 and 0.933 with it. The green bowl,
+// whose colour JPEG carries onto the paper round it, loses nothing to that tint (0.988; 0.983
+// when a part's tint was not checked for fading with the distance).
+TEST(EvalCapture, TheShadedSideOfACreamPaintIsInTheFootprint) {
+  EvalOptions options;
+  options.scenes = {"cow-2", "elephant-2"};
+  options.modes = {"color-sfs"};
+  options.captures = {"kiosk"};
+  options.kiosk_variant = 2;
+  const auto rows = run_eval(options);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_GT(rows[0].iou, 0.955) << rows[0].scene;
+  EXPECT_GT(rows[1].iou, 0.925) << rows[1].scene;
+  options.scenes = {"concave"};
+  options.kiosk_variant = 0;
+  const auto bowl = run_eval(options);
+  ASSERT_EQ(bowl.size(), 1u);
+  EXPECT_GT(bowl[0].iou, 0.986);
+}
+
 }  // namespace
 }  // namespace shadescan::eval
