@@ -13,7 +13,9 @@ namespace {
 // of the head the mask holds.
 constexpr int margin = 48;
 // A part is beside the mask within this many px (the head's own edge and the dilated edge
-// between them are up to 5 px wide); its chromaticity is read beyond it.
+// between them are up to 5 px wide); its chromaticity is read beyond it, where JPEG no longer
+// carries the object's colour onto the paper (round a green bowl the paper's tint is 0.027
+// within 5 px, 0.012 at 5-8 px, 0.005 beyond).
 constexpr int beside = 5;
 constexpr int least_area = 20;
 constexpr int least_read = 16;
@@ -26,14 +28,6 @@ constexpr double standard_errors = 2;
 // Neighbouring pixels' chromaticities err together (JPEG's half-resolution colour and its 8x8
 // blocks): a part's pixels count as this many fewer independent readings.
 constexpr double correlated = 16;
-// JPEG carries a strong colour's tint onto the paper beside it, fading with the distance within
-// its blocks: a part whose tint beyond `bleed` px from the mask is less than `fading` of the tint
-// nearer it is that (the paper round a green bowl: 0.027 within 5 px, 0.005 beyond 8). A paint's
-// tint holds across the part (0.8-1.5 of it further out). A part with nothing beyond (a band
-// along the mask) cannot show it, and must be tinted `thin` times more.
-constexpr int bleed = 8;
-constexpr double fading = 0.6;
-constexpr double thin = 1.5;
 // Where the paper's edges leave a gap between a shaded side and the shadow beside it, the tint
 // of each pixel's neighbourhood (the mean over the dim pixels of the 3 x 3 cells of `block` px
 // round its own, 15 x 15 px) cuts them apart at `local_tint`, below the parts' own test:
@@ -47,9 +41,6 @@ struct Reading {
   int read = 0;
   cv::Vec2d sum;
   double squares = 0;
-  // The tint read up to `bleed` px from the mask and beyond, and how many pixels each.
-  cv::Vec2d close_by, further;
-  int close_count = 0, further_count = 0;
 };
 
 bool tinted(const Reading& part) {
@@ -57,12 +48,7 @@ bool tinted(const Reading& part) {
   const cv::Vec2d mean = part.sum / part.read;
   const double spread = std::sqrt(std::max(0.0, part.squares / part.read - mean.dot(mean)));
   const double error = spread / std::sqrt(part.read / correlated);
-  const bool banded = part.further_count < least_read / 2;
-  if (cv::norm(mean) < (banded ? thin : 1.0) * tint + standard_errors * error) return false;
-  if (banded || part.close_count < least_read / 2) return true;
-  const cv::Vec2d close_by = part.close_by / part.close_count;
-  const cv::Vec2d further = part.further / part.further_count;
-  return further.dot(close_by) >= fading * close_by.dot(close_by);
+  return cv::norm(mean) >= tint + standard_errors * error;
 }
 
 }  // namespace
@@ -132,19 +118,16 @@ cv::Mat with_shaded_parts(const cv::Mat& mask, const cv::Mat& pixels, const cv::
   cv::Mat labels;
   const int count = cv::connectedComponents(region, labels, 4, CV_32S);
   if (count <= 1) return mask;
-  // Within `beside` and `bleed` px of the mask (a square's half side: two dilations cost less
-  // than a distance transform of the crop).
-  cv::Mat near, nearer;
-  cv::dilate(in_mask, nearer,
-             cv::getStructuringElement(cv::MORPH_RECT, {2 * beside + 1, 2 * beside + 1}));
+  // Within `beside` px of the mask (a square's half side: a dilation costs less than a distance
+  // transform of the crop).
+  cv::Mat near;
   cv::dilate(in_mask, near,
-             cv::getStructuringElement(cv::MORPH_RECT, {2 * bleed + 1, 2 * bleed + 1}));
+             cv::getStructuringElement(cv::MORPH_RECT, {2 * beside + 1, 2 * beside + 1}));
 
   std::vector<Reading> parts(static_cast<std::size_t>(count));
   for (int y = 0; y < crop.height; ++y) {
     const auto* l = labels.ptr<int>(y);
-    const auto* beside_it = nearer.ptr<unsigned char>(y);
-    const auto* close_to_it = near.ptr<unsigned char>(y);
+    const auto* beside_it = near.ptr<unsigned char>(y);
     const auto* t = tint_of.ptr<cv::Vec2f>(y);
     for (int x = 0; x < crop.width; ++x) {
       if (l[x] == 0) continue;
@@ -158,13 +141,6 @@ cv::Mat with_shaded_parts(const cv::Mat& mask, const cv::Mat& pixels, const cv::
       ++part.read;
       part.sum += tx;
       part.squares += tx.dot(tx);
-      if (close_to_it[x] != 0) {
-        part.close_by += tx;
-        ++part.close_count;
-      } else {
-        part.further += tx;
-        ++part.further_count;
-      }
     }
   }
   std::vector<unsigned char> taken(parts.size(), 0);
@@ -176,16 +152,21 @@ cv::Mat with_shaded_parts(const cv::Mat& mask, const cv::Mat& pixels, const cv::
   if (!any) return mask;
   cv::Mat out = mask.clone();
   cv::Mat added = out(crop);
+  cv::Mat parts_taken(crop.size(), CV_8U);
   for (int y = 0; y < crop.height; ++y) {
     const auto* l = labels.ptr<int>(y);
-    auto* a = added.ptr<unsigned char>(y);
-    for (int x = 0; x < crop.width; ++x) a[x] |= taken[static_cast<std::size_t>(l[x])];
+    auto* t = parts_taken.ptr<unsigned char>(y);
+    for (int x = 0; x < crop.width; ++x) t[x] = taken[static_cast<std::size_t>(l[x])];
   }
-  // The edge band between a part and the mask is the silhouette's step: closed over.
-  cv::Mat closed;
+  added |= parts_taken;
+  // The edge band between a part and the mask is the silhouette's step: closed over, next to the
+  // parts taken only (the mask's own gaps, between two legs, stay as the colour test left them).
+  // (A 5 x 5 closing fills gaps of up to 4 px: the band next to a part lies within 4 px of it.)
+  cv::Mat closed, next_to_parts;
   cv::morphologyEx(added, closed, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
-  added |= closed & edges;
+  cv::dilate(parts_taken, next_to_parts, cv::getStructuringElement(cv::MORPH_RECT, {9, 9}));
+  added |= closed & edges & next_to_parts;
   return out;
 }
 

@@ -19,9 +19,9 @@ namespace shadescan {
 // edges (params' thresholds) and a local tint test (the mean over ~15 x 15 px of the dim pixels
 // at least 0.008 from the paper's chromaticity) cut apart, within 5 px of the mask and of at
 // least 20 px, whose mean chromaticity, read more than 5 px from the mask, is away from the
-// backdrop's by at least 0.013 and two standard errors, and does not fade with the distance from
-// the mask as the tint JPEG carries onto the paper does. bgr is the frame (CV_8UC3), backdrop its
-// model; only the mask's bounding box and 48 px round it are read.
+// backdrop's by at least 0.013 and two standard errors (read that far out, the tint JPEG carries
+// from a strong colour onto the paper has faded). bgr is the frame (CV_8UC3), backdrop its model;
+// only the mask's bounding box and 48 px round it are read.
 cv::Mat with_shaded_parts(const cv::Mat& mask, const cv::Mat& pixels, const cv::Mat& bgr,
                           const BackdropModel& backdrop, const Params& params);
 

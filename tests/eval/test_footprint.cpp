@@ -80,7 +80,7 @@ TEST(EvalCapture, KioskRowsBesideCleanRowsWithTheirIou) {
 // the elephant's legs under a lamp on the other side) was left out as shadow: 0.926 and 0.908 on
 // kiosk draw 2 before pipeline/backdrop/shaded_parts, 0.963 and 0.933 with it. The green bowl,
 // whose colour JPEG carries onto the paper round it, loses nothing to that tint (0.988; 0.983
-// when a part's tint was not checked for fading with the distance).
+// when a part's tint is read from 3 px off the mask instead of 5).
 TEST(EvalCapture, TheShadedSideOfACreamPaintIsInTheFootprint) {
   EvalOptions options;
   options.scenes = {"cow-2", "elephant-2"};
