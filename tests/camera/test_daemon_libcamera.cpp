@@ -80,14 +80,21 @@ TEST_F(DaemonLibcamera, UnplugAndReplugAreRecovered) {
                      {"FAKEV4L2_UNPLUG_AFTER", "30"},
                      {"FAKEV4L2_REPLUG_AFTER_MS", std::to_string(kReplugMs)}});
   Daemon daemon(work, kSource);
-  // The unplug is the 30th frame's dequeue.
+  // The unplug is the 30th frame's dequeue. The count and the state are read from one status
+  // at a time. The last frame the camera gave may still wait in the source's slot when the loss
+  // is reported (seen under the sanitizers): it counts once the loop takes it, with the camera
+  // still gone, so the count is read on until the replug. A frame lost stays lost: 29.
   std::uint64_t captured = 0;
   bool seen_disconnected = false;
   ASSERT_TRUE(eventually(
       [&] {
-        captured = std::max(captured, daemon.counter("frames_captured"));
-        seen_disconnected = seen_disconnected || daemon.text("source_state") == "disconnected";
-        return seen_disconnected;
+        const nlohmann::json s = daemon.status();
+        if (!s.is_object()) return false;
+        const bool gone = s.value("source_state", "") == "disconnected";
+        if (seen_disconnected && !gone) return true;  // replugged
+        captured = std::max(captured, s.value("frames_captured", std::uint64_t{0}));
+        seen_disconnected = seen_disconnected || gone;
+        return seen_disconnected && captured >= 30;
       },
       20s))
       << daemon.status().dump() << "\n"
