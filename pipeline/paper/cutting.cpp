@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/union_find.hpp"
+#include "pipeline/kmeans.hpp"
 #include "pipeline/object_samples.hpp"
 #include "pipeline/pixel_values.hpp"
 #include "pipeline/seeded_rng.hpp"
@@ -43,25 +44,23 @@ Clusters cluster_colors(const cv::Mat& bgr, const cv::Mat& mask,
   out.label.assign(vertex_colors.size(), 0);
   if (k < 1) return out;
 
-  cv::Mat labels, centres;
+  KmeansResult found;
   {
     SeededRng seeded(params.kmeans_seed);
-    cv::kmeans(samples, k, labels,
-               cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1.0),
-               /*attempts=*/1, cv::KMEANS_PP_CENTERS, centres);
+    found = kmeans_pp(samples.ptr<float>(), samples.rows, 3, k, 10, 1.0, cv::theRNG());
   }
+  auto centre = [&](int c) { return cv::Vec3f(&found.centres[3 * static_cast<std::size_t>(c)]); };
 
   std::vector<int> size(k, 0);
   std::vector<double> sum(k, 0);
   for (int i = 0; i < samples.rows; ++i) {
-    const int l = labels.at<int>(i);
+    const int l = found.labels[static_cast<std::size_t>(i)];
     ++size[l];
     sum[l] += intensity_of(samples.at<cv::Vec3f>(i), kind) * params.depth_scale;
   }
   std::vector<double> mean(k);
   for (int c = 0; c < k; ++c) {
-    mean[c] = size[c] > 0 ? sum[c] / size[c]
-                          : intensity_of(centres.at<cv::Vec3f>(c), kind) * params.depth_scale;
+    mean[c] = size[c] > 0 ? sum[c] / size[c] : intensity_of(centre(c), kind) * params.depth_scale;
   }
 
   // Rank 0 = darkest ... k-1 = brightest.
@@ -79,7 +78,7 @@ Clusters cluster_colors(const cv::Mat& bgr, const cv::Mat& mask,
     const cv::Vec3f c(vertex_colors[v][0], vertex_colors[v][1], vertex_colors[v][2]);
     double best = std::numeric_limits<double>::max();
     for (int i = 0; i < k; ++i) {
-      const double d = cv::norm(c - centres.at<cv::Vec3f>(i), cv::NORM_L2SQR);
+      const double d = cv::norm(c - centre(i), cv::NORM_L2SQR);
       if (d < best) {
         best = d;
         out.label[v] = rank_of[i];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 
@@ -205,16 +206,39 @@ void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const cv::Mat& insid
 
 // Every f-th pixel, the middle one of each f x f cell: a lower-resolution camera, with no pixel
 // mixing the object with the backdrop, so that a rim stays as dark as at full resolution.
+template <typename Pixel>
+void subsample_into(const cv::Mat& image, int f, cv::Mat& out) {
+  for (int y = 0; y < out.rows; ++y) {
+    const auto* src = image.ptr<Pixel>(std::min(y * f + f / 2, image.rows - 1));
+    auto* dst = out.ptr<Pixel>(y);
+    for (int x = 0; x < out.cols; ++x) dst[x] = src[std::min(x * f + f / 2, image.cols - 1)];
+  }
+}
+
 cv::Mat subsample(const cv::Mat& image, int f) {
   const cv::Size small((image.cols + f - 1) / f, (image.rows + f - 1) / f);
   cv::Mat out(small, image.type());
-  const std::size_t bytes = image.elemSize();
-  for (int y = 0; y < small.height; ++y) {
-    const auto* src = image.ptr<unsigned char>(std::min(y * f + f / 2, image.rows - 1));
-    auto* dst = out.ptr<unsigned char>(y);
-    for (int x = 0; x < small.width; ++x) {
-      const int sx = std::min(x * f + f / 2, image.cols - 1);
-      std::copy_n(src + sx * bytes, bytes, dst + x * bytes);
+  // By the pixel's type: a copy of a run-time size is a call to memcpy per pixel.
+  switch (image.elemSize()) {
+    case 1:
+      subsample_into<unsigned char>(image, f, out);
+      break;
+    case 3:
+      subsample_into<cv::Vec3b>(image, f, out);
+      break;
+    case 4:
+      subsample_into<std::uint32_t>(image, f, out);
+      break;
+    default: {
+      const std::size_t bytes = image.elemSize();
+      for (int y = 0; y < small.height; ++y) {
+        const auto* src = image.ptr<unsigned char>(std::min(y * f + f / 2, image.rows - 1));
+        auto* dst = out.ptr<unsigned char>(y);
+        for (int x = 0; x < small.width; ++x) {
+          const int sx = std::min(x * f + f / 2, image.cols - 1);
+          std::copy_n(src + sx * bytes, bytes, dst + x * bytes);
+        }
+      }
     }
   }
   return out;

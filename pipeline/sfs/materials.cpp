@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
+#include "pipeline/kmeans.hpp"
 #include "pipeline/object_samples.hpp"
 #include "pipeline/pixel_values.hpp"
 #include "pipeline/seeded_rng.hpp"
@@ -22,20 +22,6 @@ cv::Vec2f chromaticity(const cv::Vec3b& c) {
   return {(c[0] + 1.0f) / sum, (c[1] + 1.0f) / sum};
 }
 
-int nearest(const cv::Vec2f& p, const std::vector<cv::Vec2f>& centres) {
-  int best = 0;
-  float best_d = std::numeric_limits<float>::max();
-  for (std::size_t i = 0; i < centres.size(); ++i) {
-    const cv::Vec2f d = p - centres[i];
-    const float dd = d.dot(d);
-    if (dd < best_d) {
-      best_d = dd;
-      best = static_cast<int>(i);
-    }
-  }
-  return best;
-}
-
 std::vector<cv::Vec2f> sample_chroma(const cv::Mat& bgr, const cv::Mat& mask, int samples) {
   std::vector<cv::Vec2f> out;
   for (const cv::Point& q : object_sample_grid(mask, samples)) {
@@ -46,14 +32,15 @@ std::vector<cv::Vec2f> sample_chroma(const cv::Mat& bgr, const cv::Mat& mask, in
 }
 
 // The share of samples farther than `tolerance` from their centre, for the stopping rule.
-double outlier_share(const cv::Mat& samples, const cv::Mat& labels, const cv::Mat& centres,
+double outlier_share(const std::vector<cv::Vec2f>& samples, const KmeansResult& clusters,
                      double tolerance) {
   int far = 0;
-  for (int i = 0; i < samples.rows; ++i) {
-    const cv::Vec2f d = samples.at<cv::Vec2f>(i) - centres.at<cv::Vec2f>(labels.at<int>(i));
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const float* c = &clusters.centres[2 * static_cast<std::size_t>(clusters.labels[i])];
+    const cv::Vec2f d = samples[i] - cv::Vec2f(c[0], c[1]);
     if (d.dot(d) > tolerance * tolerance) ++far;
   }
-  return static_cast<double>(far) / std::max(1, samples.rows);
+  return static_cast<double>(far) / std::max<std::size_t>(1, samples.size());
 }
 
 // The stopping rule: at most this share of the samples farther than the tolerance from their
@@ -75,17 +62,18 @@ struct Clustering {
   double outliers = 0;  // the share of samples farther than the tolerance from their centre
 };
 
-Clustering cluster(const cv::Mat& samples, int k, const MaterialOptions& options) {
-  cv::Mat labels, found;
+Clustering cluster(const std::vector<cv::Vec2f>& samples, int k, const MaterialOptions& options) {
+  KmeansResult found;
   {
     SeededRng seeded(options.seed);
-    cv::kmeans(samples, k, labels,
-               cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 1e-4),
-               /*attempts=*/1, cv::KMEANS_PP_CENTERS, found);
+    found =
+        kmeans_pp(&samples[0][0], static_cast<int>(samples.size()), 2, k, 30, 1e-4, cv::theRNG());
   }
-  const cv::Mat as_points = found.reshape(2, k);  // k x 2 floats -> k points
-  return {{as_points.begin<cv::Vec2f>(), as_points.end<cv::Vec2f>()},
-          outlier_share(samples, labels, as_points, options.tolerance)};
+  Clustering out;
+  out.outliers = outlier_share(samples, found, options.tolerance);
+  for (int c = 0; c < k; ++c)
+    out.centres.emplace_back(found.centres[2 * c], found.centres[2 * c + 1]);
+  return out;
 }
 
 }  // namespace
@@ -95,20 +83,17 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
   std::vector<cv::Vec2f> picked = sample_chroma(bgr, mask, options.samples);
   // An object that is dark all over still has one material.
   if (picked.empty()) picked.push_back({1.0f / 3, 1.0f / 3});
-  const cv::Mat samples(static_cast<int>(picked.size()), 1, CV_32FC2, picked.data());
-
   std::vector<cv::Vec2f> preview;
   for (std::size_t i = 0; i < picked.size(); i += kPreviewStep) preview.push_back(picked[i]);
-  const cv::Mat previewed(static_cast<int>(preview.size()), 1, CV_32FC2, preview.data());
 
   std::vector<cv::Vec2f> centres;
-  const int max_k = std::min(options.max_materials, samples.rows);
+  const int max_k = std::min(options.max_materials, static_cast<int>(picked.size()));
   for (int k = 1; k <= max_k; ++k) {
     // The last k is taken whatever its share: no preview needed.
-    if (options.preview && k < max_k && k <= previewed.rows &&
-        cluster(previewed, k, options).outliers > kPreviewMargin * kStopShare)
+    if (options.preview && k < max_k && k <= static_cast<int>(preview.size()) &&
+        cluster(preview, k, options).outliers > kPreviewMargin * kStopShare)
       continue;
-    Clustering full = cluster(samples, k, options);
+    Clustering full = cluster(picked, k, options);
     centres = std::move(full.centres);
     if (full.outliers <= kStopShare) break;
   }
@@ -117,15 +102,26 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
   out.chroma = centres;
   out.pixels.assign(centres.size(), 0);
   out.label = cv::Mat::zeros(mask.size(), CV_8U);
-  for (int y = 0; y < mask.rows; ++y) {
-    const auto* m = mask.ptr<unsigned char>(y);
-    const auto* p = bgr.ptr<cv::Vec3b>(y);
-    auto* l = out.label.ptr<unsigned char>(y);
-    for (int x = 0; x < mask.cols; ++x) {
+  // Row by row, every pixel's chromaticity, then their nearest centres in one pass: loops that
+  // vectorise (a pixel at a time, the centres' search took 2-3 ms of a 1080p frame).
+  std::vector<float> bs(static_cast<std::size_t>(mask.cols)), gs(bs.size());
+  std::vector<int> nearest(bs.size());
+  const cv::Rect box = cv::boundingRect(mask);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const auto* m = mask.ptr<unsigned char>(y) + box.x;
+    const auto* p = bgr.ptr<cv::Vec3b>(y) + box.x;
+    auto* l = out.label.ptr<unsigned char>(y) + box.x;
+    for (int x = 0; x < box.width; ++x) {
+      const cv::Vec2f c = chromaticity(p[x]);
+      bs[x] = c[0];
+      gs[x] = c[1];
+    }
+    nearest_centres(bs.data(), gs.data(), box.width, &centres[0][0],
+                    static_cast<int>(centres.size()), nearest.data());
+    for (int x = 0; x < box.width; ++x) {
       if (m[x] == 0) continue;
-      const int c = nearest(chromaticity(p[x]), centres);
-      l[x] = static_cast<unsigned char>(c);
-      ++out.pixels[c];
+      l[x] = static_cast<unsigned char>(nearest[x]);
+      ++out.pixels[nearest[x]];
     }
   }
   return out;
