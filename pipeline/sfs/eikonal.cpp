@@ -61,7 +61,9 @@ class TrialHeap {
     }
     place(at, key);
   }
-  // Sifts key down from the root, into the hole the popped minimum left.
+  // The hole the popped minimum left is carried down to a leaf along the smaller child, and key
+  // then moved up from there (Floyd's order): the comparisons on the way down are among the
+  // children only, and without branches; the key, the heap's last, rarely rises far.
   void down(std::uint64_t key) {
     const std::size_t n = heap_.size();
     std::size_t at = 0;
@@ -69,15 +71,19 @@ class TrialHeap {
       const std::size_t first = 4 * at + 1;
       if (first >= n) break;
       std::size_t best = first;
-      const std::size_t end = std::min(first + 4, n);
-      for (std::size_t c = first + 1; c < end; ++c) {
-        if (heap_[c] < heap_[best]) best = c;
+      if (first + 3 < n) {
+        const std::uint64_t* c = &heap_[first];
+        const std::size_t ab = c[1] < c[0] ? 1 : 0, cd = c[3] < c[2] ? 3 : 2;
+        best = first + (c[cd] < c[ab] ? cd : ab);
+      } else {
+        for (std::size_t c = first + 1; c < n; ++c) {
+          if (heap_[c] < heap_[best]) best = c;
+        }
       }
-      if (key <= heap_[best]) break;
       place(at, heap_[best]);
       at = best;
     }
-    place(at, key);
+    up(at, key);
   }
 
   std::vector<std::uint64_t> heap_;
@@ -98,23 +104,27 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   // A one-pixel frame of walls around the image spares every neighbour lookup a bounds check.
   const int W = w + 2, H = h + 2;
   std::vector<float> z(static_cast<std::size_t>(W) * H, kFar);  // trial or final value
-  std::vector<float> fixed(z.size(), kFar);  // the final z of settled pixels, +inf elsewhere
-  std::vector<char> open(z.size(), 0);       // solved for: inside the mask, not a seed, unsettled
-  std::vector<char> inside(z.size(), 0);     // inside the mask and not a seed
-  std::vector<float> cost(z.size(), 0.0f);   // F times the grid spacing
+  // What a solve reads of a neighbour, side by side: one cache line instead of three.
+  struct Neighbour {
+    float fixed = kFar;   // the final z of a settled pixel, +inf elsewhere
+    float cost = 0;       // F times the grid spacing
+    bool inside = false;  // inside the mask and not a seed
+  };
+  std::vector<Neighbour> px(z.size());
+  std::vector<char> open(z.size(), 0);  // solved for: inside the mask, not a seed, unsettled
   for (int y = 0; y < h; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* s = seeds.ptr<unsigned char>(y);
     const auto* f = speed.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y + 1) * W + (x + 1);
-      cost[i] = static_cast<float>(f[x] * spacing);
+      px[i].cost = static_cast<float>(f[x] * spacing);
       if (s[x] != 0) {
         z[i] = 0;
-        fixed[i] = 0;
+        px[i].fixed = 0;
       } else if (m[x] != 0) {
         open[i] = 1;
-        inside[i] = 1;
+        px[i].inside = true;
       }
     }
   }
@@ -125,20 +135,22 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   // near a rim, where the value at one end alone underestimates the rise. A seed has no slope of
   // its own and lends the pixel's.
   auto solve = [&](std::size_t i) {
+    const float here = px[i].cost;
     auto upwind = [&](std::size_t p, std::size_t q) {
-      const double zp = fixed[p], zq = fixed[q];
-      return zp <= zq ? std::make_pair(zp, p) : std::make_pair(zq, q);
+      const Neighbour& np = px[p];
+      const Neighbour& nq = px[q];
+      const Neighbour& n = np.fixed <= nq.fixed ? np : nq;
+      return std::make_pair(static_cast<double>(n.fixed), n.inside ? n.cost : here);
     };
-    const auto [a, ia] = upwind(i - 1, i + 1);
-    const auto [b, ib] = upwind(i - W, i + W);
-    auto slope_at = [&](std::size_t j) { return inside[j] ? cost[j] : cost[i]; };
-    if (std::isinf(b) || (!std::isinf(a) && b - a >= 0.5 * (cost[i] + slope_at(ia)))) {
-      return a + 0.5 * (cost[i] + slope_at(ia));
+    const auto [a, slope_a] = upwind(i - 1, i + 1);
+    const auto [b, slope_b] = upwind(i - W, i + W);
+    if (std::isinf(b) || (!std::isinf(a) && b - a >= 0.5 * (here + slope_a))) {
+      return a + 0.5 * (here + slope_a);
     }
-    if (std::isinf(a) || a - b >= 0.5 * (cost[i] + slope_at(ib))) {
-      return b + 0.5 * (cost[i] + slope_at(ib));
+    if (std::isinf(a) || a - b >= 0.5 * (here + slope_b)) {
+      return b + 0.5 * (here + slope_b);
     }
-    const double f = 0.5 * cost[i] + 0.25 * (slope_at(ia) + slope_at(ib));
+    const double f = 0.5 * here + 0.25 * (slope_a + slope_b);
     if (std::abs(a - b) >= f) return std::min(a, b) + f;
     return 0.5 * (a + b + std::sqrt(2 * f * f - (a - b) * (a - b)));
   };
@@ -154,14 +166,15 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   };
   for (std::size_t i = 0; i < z.size(); ++i) {
     if (!open[i]) continue;
-    if (fixed[i - 1] == 0 || fixed[i + 1] == 0 || fixed[i - W] == 0 || fixed[i + W] == 0) {
+    if (px[i - 1].fixed == 0 || px[i + 1].fixed == 0 || px[i - W].fixed == 0 ||
+        px[i + W].fixed == 0) {
       offer(i);
     }
   }
   while (!trial.empty()) {
     const std::size_t i = trial.pop();
     open[i] = 0;
-    fixed[i] = z[i];
+    px[i].fixed = z[i];
     offer(i - 1);
     offer(i + 1);
     offer(i - W);
@@ -173,7 +186,7 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
     auto* row = out.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y + 1) * W + x + 1;
-      row[x] = inside[i] && !open[i] ? z[i] : 0.0f;
+      row[x] = px[i].inside && !open[i] ? z[i] : 0.0f;
     }
   }
   return out;
