@@ -103,15 +103,15 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   constexpr float kFar = std::numeric_limits<float>::infinity();
   // A one-pixel frame of walls around the image spares every neighbour lookup a bounds check.
   const int W = w + 2, H = h + 2;
-  std::vector<float> z(static_cast<std::size_t>(W) * H, kFar);  // trial or final value
-  // What a solve reads of a neighbour, side by side: one cache line instead of three.
-  struct Neighbour {
+  // What the march reads of a pixel, side by side: one cache line instead of five.
+  struct Pixel {
+    float z = kFar;       // trial or final value
     float fixed = kFar;   // the final z of a settled pixel, +inf elsewhere
     float cost = 0;       // F times the grid spacing
     bool inside = false;  // inside the mask and not a seed
+    bool open = false;    // solved for: inside the mask, not a seed, unsettled
   };
-  std::vector<Neighbour> px(z.size());
-  std::vector<char> open(z.size(), 0);  // solved for: inside the mask, not a seed, unsettled
+  std::vector<Pixel> px(static_cast<std::size_t>(W) * H);
   for (int y = 0; y < h; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* s = seeds.ptr<unsigned char>(y);
@@ -120,10 +120,10 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
       const std::size_t i = static_cast<std::size_t>(y + 1) * W + (x + 1);
       px[i].cost = static_cast<float>(f[x] * spacing);
       if (s[x] != 0) {
-        z[i] = 0;
+        px[i].z = 0;
         px[i].fixed = 0;
       } else if (m[x] != 0) {
-        open[i] = 1;
+        px[i].open = true;
         px[i].inside = true;
       }
     }
@@ -137,9 +137,9 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   auto solve = [&](std::size_t i) {
     const float here = px[i].cost;
     auto upwind = [&](std::size_t p, std::size_t q) {
-      const Neighbour& np = px[p];
-      const Neighbour& nq = px[q];
-      const Neighbour& n = np.fixed <= nq.fixed ? np : nq;
+      const Pixel& np = px[p];
+      const Pixel& nq = px[q];
+      const Pixel& n = np.fixed <= nq.fixed ? np : nq;
       return std::make_pair(static_cast<double>(n.fixed), n.inside ? n.cost : here);
     };
     const auto [a, slope_a] = upwind(i - 1, i + 1);
@@ -155,17 +155,17 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
     return 0.5 * (a + b + std::sqrt(2 * f * f - (a - b) * (a - b)));
   };
 
-  TrialHeap trial(z.size());
+  TrialHeap trial(px.size());
   auto offer = [&](std::size_t i) {
-    if (!open[i]) return;
+    if (!px[i].open) return;
     const float v = static_cast<float>(solve(i));
-    if (v < z[i]) {
-      z[i] = v;
+    if (v < px[i].z) {
+      px[i].z = v;
       trial.lowered(static_cast<std::uint32_t>(i), v);
     }
   };
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    if (!open[i]) continue;
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    if (!px[i].open) continue;
     if (px[i - 1].fixed == 0 || px[i + 1].fixed == 0 || px[i - W].fixed == 0 ||
         px[i + W].fixed == 0) {
       offer(i);
@@ -173,8 +173,8 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   }
   while (!trial.empty()) {
     const std::size_t i = trial.pop();
-    open[i] = 0;
-    px[i].fixed = z[i];
+    px[i].open = false;
+    px[i].fixed = px[i].z;
     offer(i - 1);
     offer(i + 1);
     offer(i - W);
@@ -186,7 +186,7 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
     auto* row = out.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y + 1) * W + x + 1;
-      row[x] = px[i].inside && !open[i] ? z[i] : 0.0f;
+      row[x] = px[i].inside && !px[i].open ? px[i].z : 0.0f;
     }
   }
   return out;
