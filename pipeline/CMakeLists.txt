@@ -10,13 +10,14 @@ shadescan_library(shadescan_pipeline
           backdrop/backdrop_model.hpp backdrop/backdrop_outline.hpp
           backdrop/half_coverage.hpp backdrop/colour_test.hpp backdrop/rim_bands.hpp
           backdrop/neutral_objects.hpp backdrop/sharp_step.hpp backdrop/shaded_parts.hpp
+          backdrop/box_mean.hpp
   SOURCES params.cpp modes.cpp reconstruct.cpp pixel_values.cpp object_samples.cpp
           paper/outline.cpp paper/vertices.cpp paper/mesh_cgal.cpp paper/intensity.cpp
           paper/flat_regions.cpp paper/mesh_boundary.cpp paper/cutting.cpp paper/median_smooth.cpp
           kmeans.cpp sfs/materials.cpp sfs/albedo.cpp sfs/eikonal.cpp sfs/color_sfs.cpp sfs/tsai_shah.cpp sfs/light_estimate.cpp sfs/inflation.cpp sfs/prior_fusion.cpp
           backdrop/backdrop_model.cpp backdrop/backdrop_outline.cpp
           backdrop/half_coverage.cpp backdrop/rim_bands.cpp
-          backdrop/neutral_objects.cpp backdrop/shaded_parts.cpp
+          backdrop/neutral_objects.cpp backdrop/shaded_parts.cpp backdrop/box_mean.cpp
   PUBLIC shadescan_base opencv_core opencv_imgproc
   PRIVATE CGAL::CGAL)
 # The loops over every pixel (the colour test, the backdrop's surface, the shading's clamps)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/order_statistics.hpp"
+#include "pipeline/backdrop/box_mean.hpp"
 #include "pipeline/backdrop/colour_test.hpp"
 #include "pipeline/backdrop/half_coverage.hpp"
 #include "pipeline/backdrop/neutral_objects.hpp"
@@ -40,11 +41,7 @@ float median_ratio(const cv::Mat& bgr, const cv::Mat& brightness, const cv::Mat&
 
 // The 3x3 mean the colour test reads: sensor noise and JPEG blocks would otherwise decide
 // single pixels.
-cv::Mat three_by_three_mean(const cv::Mat& bgr) {
-  cv::Mat smooth;
-  cv::blur(bgr, smooth, {3, 3});
-  return smooth;
-}
+cv::Mat three_by_three_mean(const cv::Mat& bgr) { return box_mean_3x3(bgr); }
 
 cv::Mat object_pixels_of(const cv::Mat& bgr, const cv::Mat& smooth, const BackdropModel& backdrop) {
   CV_Assert(bgr.type() == CV_8UC3 && backdrop.brightness.size() == bgr.size());
