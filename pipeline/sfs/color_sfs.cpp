@@ -173,14 +173,16 @@ bool departs_from_paper(const LightEstimate& light) {
   return light.samples > 0 && (light.ambient >= kLeastAmbient || tilted(light));
 }
 
-void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
+// `inflated` gives the silhouette's inflation, computed once for this and the fusion.
+template <typename Inflated>
+void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const Inflated& inflated,
                      const LightEstimate& light, const Params& params) {
   if (!departs_from_paper(light)) return;
   const double a = light.ambient >= kLeastAmbient ? light.ambient : 0.0;
   const bool tilt = tilted(light);
   cv::Mat zx, zy;
   if (tilt) {
-    const cv::Mat z = inflation(mask, inside_by);
+    const cv::Mat& z = inflated();
     cv::Sobel(z, zx, CV_32F, 1, 0, 3, 1.0 / 8);
     cv::Sobel(z, zy, CV_32F, 0, 1, 3, 1.0 / 8);
   }
@@ -273,11 +275,16 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   // One distance transform serves the fill's and the rims' "how far inside" (it was computed
   // twice, the costliest part of both).
   const cv::Mat inside_by = distance_inside(mask);
+  cv::Mat silhouette;  // inflation(mask, inside_by), once asked for
+  auto inflated = [&]() -> const cv::Mat& {
+    if (silhouette.empty()) silhouette = inflation(mask, inside_by);
+    return silhouette;
+  };
   fill_unreadable(out.shading, value, mask, inside_by, out.materials, out.albedo);
   if (estimate) {
     out.light = estimate_light(out.shading, mask, inside_by);
     if (out.light.samples > 0 && out.light.residual <= kLeastFit)
-      to_camera_light(out.shading, mask, inside_by, out.light, params);
+      to_camera_light(out.shading, mask, inflated, out.light, params);
   }
   const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading, inside_by);
   if (params.sfs_smooth > 0) {
@@ -305,7 +312,7 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
     // Under a light other than the paper's the solve rests on an approximation, corrected for or
     // not (a rough rim fit leaves it uncorrected): the silhouette then weighs more.
     out.shading_share =
-        fuse_with_inflation(out.depth, mask, inside_by, f, departs_from_paper(out.light));
+        fuse_with_inflation(out.depth, mask, inflated(), f, departs_from_paper(out.light));
   }
   return out;
 }

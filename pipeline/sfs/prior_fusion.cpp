@@ -5,8 +5,6 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "pipeline/sfs/inflation.hpp"
-
 namespace shadescan {
 namespace {
 
@@ -35,10 +33,10 @@ double shading_share(double agreement, bool measured_light) {
   return measured_light ? kMeasuredLightTrust * share : share;
 }
 
-double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inside_by,
+double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inflated,
                            double scale, bool measured_light) {
   if (cv::countNonZero(mask) == 0) return 1;
-  const cv::Mat prior = inflation(mask, inside_by) * scale;
+  const cv::Mat prior = inflated * scale;
   const double share = shading_share(correlation(depth, prior, mask), measured_light);
   if (share >= 1) return share;
   cv::Mat parts;

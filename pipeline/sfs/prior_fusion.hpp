@@ -15,12 +15,12 @@ namespace shadescan {
 // showed departs from the paper's lamp at the camera (`measured_light`). 0..1.
 double shading_share(double agreement, bool measured_light);
 
-// depth: CV_32F, the shading's depth inside mask (CV_8U); inside_by: distance_inside(mask) in
-// depth's grid; `scale`: depth units per grid px. Replaces depth inside the mask by
-// share * depth + (1 - share) * k * inflation, k per 8-connected part the least-squares scale of
-// the inflation to the depth (so that the prior brings its shape, not its height). Returns the
-// share used.
-double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inside_by,
+// depth: CV_32F, the shading's depth inside mask (CV_8U); inflated: inflation(mask, inside_by) in
+// depth's grid (the caller may have it already); `scale`: depth units per grid px. Replaces depth
+// inside the mask by share * depth + (1 - share) * k * inflation, k per 8-connected part the
+// least-squares scale of the inflation to the depth (so that the prior brings its shape, not its
+// height). Returns the share used.
+double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inflated,
                            double scale, bool measured_light);
 
 }  // namespace shadescan

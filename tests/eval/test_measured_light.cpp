@@ -148,7 +148,7 @@ TEST(PriorFusion, DisagreeingShadingGivesWayToTheSilhouettePerObject) {
       if (mask.at<unsigned char>(y, x))
         depth.at<float>(y, x) =
             x < 110 ? static_cast<float>(rng.uniform(0.0, 80.0)) : 2 * prior.at<float>(y, x);
-  const double share = fuse_with_inflation(depth, mask, inside, 1.0, false);
+  const double share = fuse_with_inflation(depth, mask, prior, 1.0, false);
   EXPECT_LT(share, 1.0);
   // The right disc was the inflation's shape already: it stays (twice the height).
   EXPECT_NEAR(depth.at<float>(50, 160), 2 * prior.at<float>(50, 160), 0.02 * 80);
