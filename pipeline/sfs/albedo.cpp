@@ -2,6 +2,7 @@
 
 #include "base/order_statistics.hpp"
 #include "base/union_find.hpp"
+#include "pipeline/sfs/soft_silhouette.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +14,10 @@ namespace {
 
 // V (0..1) below which a ratio is mostly 8-bit rounding.
 constexpr float kDarkValue = 0.06f;
-constexpr std::size_t kMinBorderPairs = 10;   // fewer and a border's ratio is not trusted
-constexpr double kFloor = 1.0 / 255;          // the least albedo an 8-bit picture can show
-constexpr double kPercentileSmoothing = 2.0;  // px, Gaussian sigma
+constexpr std::size_t kMinBorderPairs = 10;  // fewer and a border's ratio is not trusted
+constexpr double kFloor = 1.0 / 255;         // the least albedo an 8-bit picture can show
+// px, Gaussian sigma; the mask's own blur (the weights' sum) is the light's too.
+constexpr double kPercentileSmoothing = kSoftSilhouetteSigma;
 
 double percentile_of(std::vector<double>& v, double percentile) {
   if (v.empty()) return 1.0;
@@ -28,7 +30,8 @@ double percentile_of(std::vector<double>& v, double percentile) {
 }  // namespace
 
 std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
-                                    const Materials& materials, double percentile) {
+                                    const Materials& materials, double percentile,
+                                    const cv::Mat& soft) {
   const int k = static_cast<int>(materials.chroma.size());
   if (k == 0) return {};
 
@@ -91,7 +94,7 @@ std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
   // exp once per material, not once per pixel (it was a third of this stage's time).
   std::vector<double> relative(static_cast<std::size_t>(k));
   for (int c = 0; c < k; ++c) relative[static_cast<std::size_t>(c)] = std::exp(x.at<double>(c));
-  cv::Mat raw(value.size(), CV_32F, cv::Scalar(0)), inside;
+  cv::Mat raw(value.size(), CV_32F, cv::Scalar(0));
   for (int y = 0; y < mask.rows; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* v = value.ptr<float>(y);
@@ -101,10 +104,9 @@ std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
       if (m[x0] != 0) out[x0] = static_cast<float>(v[x0] / relative[l[x0]]);
     }
   }
-  mask.convertTo(inside, CV_32F, 1.0 / 255);
-  cv::Mat weighted, cover;
+  cv::Mat weighted;
   cv::GaussianBlur(raw, weighted, {0, 0}, kPercentileSmoothing);
-  cv::GaussianBlur(inside, cover, {0, 0}, kPercentileSmoothing);
+  const cv::Mat cover = soft.empty() ? soft_silhouette(mask) : soft;
   const cv::Mat smooth = weighted / cv::max(cover, 1e-6);
   std::vector<std::vector<double>> shading(static_cast<std::size_t>(k));
   const int stride = std::max(1, static_cast<int>(std::sqrt(cv::countNonZero(mask) / 20000.0)));

@@ -14,8 +14,10 @@ namespace shadescan {
 // patch that never faces the camera; materials joined by borders are solved together by least
 // squares in log space. Each group of joined materials is then scaled so that its `percentile`
 // (0..100) of S is 1: a smooth object that rises from its silhouette has a top facing the light.
+// soft: soft_silhouette(mask) if the caller has it, else computed here.
 // Returns the albedo of each material in V units (0..1], never 0.
 std::vector<double> material_albedo(const cv::Mat& value, const cv::Mat& mask,
-                                    const Materials& materials, double percentile);
+                                    const Materials& materials, double percentile,
+                                    const cv::Mat& soft = {});
 
 }  // namespace shadescan

@@ -11,6 +11,7 @@
 #include "pipeline/sfs/eikonal.hpp"
 #include "pipeline/sfs/inflation.hpp"
 #include "pipeline/sfs/prior_fusion.hpp"
+#include "pipeline/sfs/soft_silhouette.hpp"
 
 namespace shadescan {
 
@@ -270,7 +271,9 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
     // The fit is a quadratic: far from the border it may dip towards 0, where no backdrop was.
     if (typical > 1) value = value / (cv::max(field, 0.2 * typical) / typical);
   }
-  out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile);
+  // The blurred mask serves the albedo's smoothing and the light's outline normals.
+  const cv::Mat soft = soft_silhouette(mask);
+  out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile, soft);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
   // One distance transform serves the fill's and the rims' "how far inside" (it was computed
   // twice, the costliest part of both).
@@ -282,7 +285,7 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   };
   fill_unreadable(out.shading, value, mask, inside_by, out.materials, out.albedo);
   if (estimate) {
-    out.light = estimate_light(out.shading, mask, inside_by);
+    out.light = estimate_light(out.shading, mask, inside_by, soft);
     if (out.light.samples > 0 && out.light.residual <= kLeastFit)
       to_camera_light(out.shading, mask, inflated, out.light, params);
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "base/order_statistics.hpp"
+#include "pipeline/sfs/soft_silhouette.hpp"
 
 namespace shadescan {
 namespace {
@@ -92,13 +93,11 @@ Fit search_all(const std::vector<RimSample>& samples) {
 
 }  // namespace
 
-LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask,
-                             const cv::Mat& inside_by) {
-  // The outward normal of the outline, from the gradient of the blurred mask: a few px of blur
-  // turn the staircase of a pixel outline into a direction.
-  cv::Mat soft, gx, gy;
-  mask.convertTo(soft, CV_32F, 1.0 / 255);
-  cv::GaussianBlur(soft, soft, {0, 0}, 2.0);
+LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
+                             const cv::Mat& soft_given) {
+  // The outward normal of the outline, from the gradient of the blurred mask.
+  const cv::Mat soft = soft_given.empty() ? soft_silhouette(mask) : soft_given;
+  cv::Mat gx, gy;
   cv::Sobel(soft, gx, CV_32F, 1, 0);
   cv::Sobel(soft, gy, CV_32F, 0, 1);
   std::vector<RimSample> rim;

@@ -18,7 +18,9 @@ struct LightEstimate {
 
 // shading: S = V / albedo (CV_32F, the paint's brightest point 1); mask: the object (CV_8U);
 // inside_by: distance_inside(mask). Cliffs (a plate's edge, where S is the face's) and pixels at
-// the frame's edge are outliers of the rim's law and are trimmed from the fit.
-LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by);
+// the frame's edge are outliers of the rim's law and are trimmed from the fit. soft:
+// soft_silhouette(mask) if the caller has it, else computed here.
+LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
+                             const cv::Mat& soft = {});
 
 }  // namespace shadescan
