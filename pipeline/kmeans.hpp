@@ -24,7 +24,8 @@ KmeansResult kmeans_pp(const float* points, int n, int dims, int k, int max_iter
                        double epsilon, cv::RNG& rng);
 
 // Each of n 2-D points (xs[i], ys[i]) labelled with its nearest of k centres (k x 2 floats), the
-// first of equals, the distances summed as kmeans_pp sums them: a whole frame's pixels at once.
+// first of equals, the distances summed as kmeans_pp sums them (the paints' labelling of a
+// frame, a row at a time).
 void nearest_centres(const float* xs, const float* ys, int n, const float* centres, int k,
                      int* labels);
 
