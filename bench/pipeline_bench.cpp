@@ -238,6 +238,18 @@ void BM_FastMarching(benchmark::State& state) {
   state.counters["pixels"] = cv::countNonZero(g.mask);
 }
 
+// The same grid marched under a lamp 20 deg off the axis (color-sfs's march when the rim shows
+// such a lamp): the quadratic of the oblique light at every two-axis update.
+void BM_FastMarchingOblique(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  const double f = Params{}.sfs_downsample;
+  const double t = 20 * 3.14159265358979323846 / 180;
+  const cv::Vec3d lamp(std::sin(t) * std::cos(1.0), std::sin(t) * std::sin(1.0), std::cos(t));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fast_marching_oblique(g.speed, g.mask, g.seeds, lamp, f, 50));
+  state.counters["pixels"] = cv::countNonZero(g.mask);
+}
+
 // The whole color-sfs stage (grid, paints, albedo, shading and its fill, rims, fast marching).
 void BM_ColorSfs(benchmark::State& state) {
   const auto& s = scene(static_cast<int>(state.range(0)));
@@ -305,6 +317,7 @@ BENCHMARK(BM_SfsMaterials) SIZES;
 BENCHMARK(BM_SfsAlbedo) SIZES;
 BENCHMARK(BM_SfsRimSeeds) SIZES;
 BENCHMARK(BM_FastMarching) SIZES;
+BENCHMARK(BM_FastMarchingOblique) SIZES;
 BENCHMARK(BM_ColorSfs) SIZES;
 BENCHMARK(BM_Reconstruct)
     ->ArgsProduct({{480, 1080}, {0, 1, 2}})

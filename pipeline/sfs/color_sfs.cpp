@@ -38,7 +38,7 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 }
 
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
-                  const cv::Mat& distance) {
+                  const cv::Mat& distance, const cv::Vec3d& light, const cv::Mat& soft) {
   cv::Mat parts;
   const int count = cv::connectedComponents(mask, parts, 4, CV_32S);
   const int w = mask.cols, h = mask.rows;
@@ -66,24 +66,46 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   // The least S a few px in, near the pixel, tells the two apart even at a corner where a cliff
   // meets a rim.
   constexpr int kProbe = 3;
-  auto rises_inwards = [&](cv::Point p) {
-    const double here = shading.at<float>(p);
+  // Turned away from an oblique lamp, a rim's first pixels are all in the attached shadow, where
+  // S' stays below this (kiosk draws 0 and 1: 0.2 seeded better than 0.1).
+  constexpr double kAttachedShadow = 0.2;
+  // Under a lamp off the axis a rim reads n_out . L, where n_out is the outline's outward normal
+  // in the image plane: up to sin(tilt) on the side towards the lamp. What is left of S after
+  // that part, over l_z, rises inwards as S does under the camera's lamp.
+  const bool oblique = !soft.empty() && (light[0] != 0 || light[1] != 0);
+  cv::Mat gx, gy;
+  if (oblique) {
+    cv::Sobel(soft, gx, CV_32F, 1, 0);
+    cv::Sobel(soft, gy, CV_32F, 0, 1);
+  }
+  auto in_plane = [&](cv::Point p) {
+    if (!oblique) return 0.0;
+    const double dx = gx.at<float>(p), dy = gy.at<float>(p), len = std::hypot(dx, dy);
+    return len < 1e-6 ? 0.0 : std::max(0.0, -(dx * light[0] + dy * light[1]) / len);
+  };
+  const double lz = oblique ? light[2] : 1.0;
+  auto is_rim = [&](cv::Point p) {
+    const double e = in_plane(p);
+    auto camera_like = [&](cv::Point q) { return (shading.at<float>(q) - e) / lz; };
+    const double here = std::max(0.0, camera_like(p));
+    if (here >= rim_shading) return false;
     double least = 2;
     for (int dy = -kProbe - 1; dy <= kProbe + 1; ++dy) {
       for (int dx = -kProbe - 1; dx <= kProbe + 1; ++dx) {
         const cv::Point q(p.x + dx, p.y + dy);
         if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
         const float d = inside_by.at<float>(q);
-        if (d >= kProbe - 0.5f && d <= kProbe + 1.0f)
-          least = std::min(least, double(shading.at<float>(q)));
+        if (d >= kProbe - 0.5f && d <= kProbe + 1.0f) least = std::min(least, camera_like(q));
       }
     }
-    return least > 1.5 ? true : least >= 1.5 * here;  // > 1.5: too thin to probe, keep the rim
+    if (least > 1.5) return true;  // too thin to probe: keep the rim
+    if (oblique && least < kAttachedShadow) return true;
+    return least >= 1.5 * here;
   };
   std::vector<cv::Point> edge;
   cv::findNonZero(border, edge);
   for (const cv::Point& p : edge) {
-    if (shading.at<float>(p) < rim_shading && rises_inwards(p) && seed_outside(p.x, p.y)) {
+    if (is_rim(p) && seed_outside(p.x, p.y)) {
       has_rim[static_cast<std::size_t>(parts.at<int>(p))] = 1;
     }
   }
@@ -149,18 +171,16 @@ void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask
   shading.setTo(1, todo);  // nothing readable within reach: flat
 }
 
-// The eikonal solve below assumes the paper's light: a lamp at the camera and nothing else. What
-// the rim measured is turned into the S that light would have given. The ambient share is taken
-// off (S' = (S - a) / (1 - a)); then, for a lamp off the axis, S' = n . L is turned into n_z by
-// the ratio n_z / (n . L) of the inflated silhouette's normals, which are right where it matters
-// most (at an occluding rim, in the image plane). Where the prior turns away from the lamp
-// (attached shadow) S says nothing of the shape and the prior's own n_z is taken.
-// Small readings are left alone: below kLeastAmbient the first rim pixels' own slant explains the
-// ambient read, and within kLeastTilt of the axis the prior's errors cost more than the tilt
-// does (both measured on the clean scenes, where the truth is a lamp at the camera).
-// And a rim that follows the law less closely than kLeastFit (RMS of S; the scanned animals'
-// rims, with legs, fur and folds, fit to 0.07-0.16, the smooth scenes' to 0.01-0.07 at kiosk
-// noise) gives a lamp too rough to correct by: it is reported, not used.
+// The paper's light is a lamp at the camera and nothing else; what the rim measured departs from
+// it in two ways. The ambient share is taken off here (S' = (S - a) / (1 - a)), so that S' =
+// n . L. A lamp off the axis is then the march's to take (fast_marching_oblique), and the rims'
+// test's (rim_seeds). Small readings are left alone: below kLeastAmbient the first rim pixels'
+// own slant explains the ambient read (measured on the clean scenes, where the truth is a lamp
+// at the camera), and within kLeastTilt of the axis the camera's march is kept (a threshold of
+// the correction this march replaced, not measured again). And a rim that follows the law less
+// closely than kLeastFit (RMS of S; the scanned animals' rims, with legs, fur and folds, fit to
+// 0.07-0.16, the smooth scenes' to 0.01-0.07 at kiosk noise) gives a lamp too rough to solve
+// by: it is reported, not used.
 constexpr double kLeastAmbient = 0.1;
 constexpr double kLeastFit = 0.07;
 constexpr double kLeastTilt = 5 * std::numbers::pi / 180;
@@ -174,35 +194,15 @@ bool departs_from_paper(const LightEstimate& light) {
   return light.samples > 0 && (light.ambient >= kLeastAmbient || tilted(light));
 }
 
-// `inflated` gives the silhouette's inflation, computed once for this and the fusion.
-template <typename Inflated>
-void to_camera_light(cv::Mat& shading, const cv::Mat& mask, const Inflated& inflated,
-                     const LightEstimate& light, const Params& params) {
-  if (!departs_from_paper(light)) return;
-  const double a = light.ambient >= kLeastAmbient ? light.ambient : 0.0;
-  const bool tilt = tilted(light);
-  cv::Mat zx, zy;
-  if (tilt) {
-    const cv::Mat& z = inflated();
-    cv::Sobel(z, zx, CV_32F, 1, 0, 3, 1.0 / 8);
-    cv::Sobel(z, zy, CV_32F, 0, 1, 3, 1.0 / 8);
-  }
+void take_off_ambient(cv::Mat& shading, const cv::Mat& mask, const LightEstimate& light,
+                      double min_shading) {
+  if (light.ambient < kLeastAmbient) return;
+  const double a = light.ambient;
   for (int y = 0; y < shading.rows; ++y) {
     auto* s = shading.ptr<float>(y);
     const auto* m = mask.ptr<unsigned char>(y);
     for (int x = 0; x < shading.cols; ++x) {
-      if (m[x] == 0) continue;
-      double lit = std::clamp((s[x] - a) / (1 - a), params.sfs_min_shading, 1.0);
-      if (tilt) {
-        const cv::Vec3d n = cv::normalize(cv::Vec3d(-zx.at<float>(y, x), -zy.at<float>(y, x), 1));
-        const double facing = n.dot(light.direction);
-        // facing / n_z is 1 with the lamp at the camera, <= 0 in attached shadow.
-        const double w = std::clamp(facing / std::max(n[2], 1e-3) / 0.5, 0.0, 1.0);
-        const double camera =
-            std::clamp(lit * n[2] / std::max(facing, 1e-3), params.sfs_min_shading, 1.0);
-        lit = w * camera + (1 - w) * n[2];
-      }
-      s[x] = static_cast<float>(lit);
+      if (m[x] != 0) s[x] = static_cast<float>(std::clamp((s[x] - a) / (1 - a), min_shading, 1.0));
     }
   }
 }
@@ -275,21 +275,22 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   const cv::Mat soft = soft_silhouette(mask);
   out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile, soft);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
-  // One distance transform serves the fill's and the rims' "how far inside" (it was computed
-  // twice, the costliest part of both).
+  // One distance transform serves the fill's, the rims' and the inflation's "how far inside" (it
+  // was computed twice, the costliest part of both).
   const cv::Mat inside_by = distance_inside(mask);
-  cv::Mat silhouette;  // inflation(mask, inside_by), once asked for
-  auto inflated = [&]() -> const cv::Mat& {
-    if (silhouette.empty()) silhouette = inflation(mask, inside_by);
-    return silhouette;
-  };
   fill_unreadable(out.shading, value, mask, inside_by, out.materials, out.albedo);
+  // The lamp the march solves under: the camera's unless a trusted rim fit says otherwise.
+  cv::Vec3d lamp(0, 0, 1);
   if (estimate) {
     out.light = estimate_light(out.shading, mask, inside_by, soft);
-    if (out.light.samples > 0 && out.light.residual <= kLeastFit)
-      to_camera_light(out.shading, mask, inflated, out.light, params);
+    if (out.light.samples > 0 && out.light.residual <= kLeastFit) {
+      take_off_ambient(out.shading, mask, out.light, params.sfs_min_shading);
+      if (tilted(out.light)) lamp = out.light.direction;
+    }
   }
-  const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading, inside_by);
+  const bool oblique = lamp[2] < 1;
+  const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading, inside_by, lamp,
+                                  oblique ? soft : cv::Mat());
   if (params.sfs_smooth > 0) {
     // Near S = 1 the slope sqrt(1/S^2 - 1) is infinitely sensitive to S: noise of 1 % on a flat
     // face reads as slopes of 0.14. S, unlike V, is continuous across paint borders, so it is
@@ -310,12 +311,18 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
       v[x] = static_cast<float>(std::sqrt(1.0 / (c * c) - 1.0));
     }
   }
-  out.depth = fast_marching(speed, mask, seeds, f);
+  if (oblique) {
+    // The steepest rise where the surface turns edge-on: the camera's march's, S = sfs_min_shading.
+    const double ms = params.sfs_min_shading;
+    out.depth = fast_marching_oblique(speed, mask, seeds, lamp, f, std::sqrt(1 / (ms * ms) - 1));
+  } else {
+    out.depth = fast_marching(speed, mask, seeds, f);
+  }
   if (params.sfs_prior == "inflation") {
-    // Under a light other than the paper's the solve rests on an approximation, corrected for or
-    // not (a rough rim fit leaves it uncorrected): the silhouette then weighs more.
-    out.shading_share =
-        fuse_with_inflation(out.depth, mask, inflated(), f, departs_from_paper(out.light));
+    // Under a light other than the paper's the solve rests on the lamp's estimate, or on the
+    // camera's lamp where a rough rim fit gave none to solve by: the silhouette then weighs more.
+    out.shading_share = fuse_with_inflation(out.depth, mask, inflation(mask, inside_by), f,
+                                            departs_from_paper(out.light));
   }
   return out;
 }

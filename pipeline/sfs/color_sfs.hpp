@@ -34,8 +34,12 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 // mouth): no seed, so that no false z = 0 is propagated inwards. A connected part of the mask
 // with no rim at all (a plate) is seeded all round, fixing its free offset.
 // distance: distance_inside(mask) if the caller has it already, else computed here.
+// Under a lamp off the axis (light, with soft = soft_silhouette(mask) for the outline's normals)
+// shading is n . L, and a rim pixel reads the lamp's part in the image plane, n_out . L, on top:
+// that part is taken off and the rest divided by l_z before the test.
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
-                  const cv::Mat& distance = {});
+                  const cv::Mat& distance = {}, const cv::Vec3d& light = {0, 0, 1},
+                  const cv::Mat& soft = {});
 
 // CV_32F: each object pixel's Euclidean distance to the nearest backdrop pixel, px.
 cv::Mat distance_inside(const cv::Mat& mask);

@@ -92,71 +92,57 @@ class TrialHeap {
 
 }  // namespace
 
-cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& seeds,
-                      double spacing) {
+namespace {
+
+constexpr float kFar = std::numeric_limits<float>::infinity();
+
+// What the march reads of a pixel, side by side: one cache line instead of five.
+struct Pixel {
+  float z = kFar;       // trial or final value
+  float fixed = kFar;   // the final z of a settled pixel, +inf elsewhere
+  float cost = 0;       // F (times the grid spacing in the lamp-at-the-camera march)
+  bool inside = false;  // inside the mask and not a seed
+  bool open = false;    // solved for: inside the mask, not a seed, unsettled
+};
+
+// The pixels of a w x h grid with a one-pixel frame of walls around it, which spares every
+// neighbour lookup a bounds check. seed_value(x, y) is what a seed is fixed at.
+template <typename SeedValue>
+std::vector<Pixel> grid(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& seeds,
+                        double cost_scale, SeedValue seed_value) {
   if (speed.type() != CV_32F || mask.type() != CV_8U || seeds.type() != CV_8U ||
       speed.size() != mask.size() || seeds.size() != mask.size()) {
     throw Error(ErrorKind::usage,
                 "fast_marching: speed must be CV_32F, mask and seeds CV_8U, all one size");
   }
-  const int w = mask.cols, h = mask.rows;
-  constexpr float kFar = std::numeric_limits<float>::infinity();
-  // A one-pixel frame of walls around the image spares every neighbour lookup a bounds check.
-  const int W = w + 2, H = h + 2;
-  // What the march reads of a pixel, side by side: one cache line instead of five.
-  struct Pixel {
-    float z = kFar;       // trial or final value
-    float fixed = kFar;   // the final z of a settled pixel, +inf elsewhere
-    float cost = 0;       // F times the grid spacing
-    bool inside = false;  // inside the mask and not a seed
-    bool open = false;    // solved for: inside the mask, not a seed, unsettled
-  };
-  std::vector<Pixel> px(static_cast<std::size_t>(W) * H);
+  const int w = mask.cols, h = mask.rows, W = w + 2;
+  std::vector<Pixel> px(static_cast<std::size_t>(W) * (h + 2));
   for (int y = 0; y < h; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* s = seeds.ptr<unsigned char>(y);
     const auto* f = speed.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y + 1) * W + (x + 1);
-      px[i].cost = static_cast<float>(f[x] * spacing);
+      Pixel& p = px[static_cast<std::size_t>(y + 1) * W + (x + 1)];
+      p.cost = static_cast<float>(f[x] * cost_scale);
       if (s[x] != 0) {
-        px[i].z = 0;
-        px[i].fixed = 0;
+        p.z = p.fixed = seed_value(x, y);
       } else if (m[x] != 0) {
-        px[i].open = true;
-        px[i].inside = true;
+        p.open = true;
+        p.inside = true;
       }
     }
   }
+  return px;
+}
 
-  // The upwind quadratic (z - a)^2 + (z - b)^2 = f^2 over the smaller settled neighbour of each
-  // axis; where the two differ by more than f, only the smaller one is upwind. f is the mean of
-  // the slope here and at the upwind neighbours (the trapezoid rule): the slope changes fastest
-  // near a rim, where the value at one end alone underestimates the rise. A seed has no slope of
-  // its own and lends the pixel's.
-  auto solve = [&](std::size_t i) {
-    const float here = px[i].cost;
-    auto upwind = [&](std::size_t p, std::size_t q) {
-      const Pixel& np = px[p];
-      const Pixel& nq = px[q];
-      const Pixel& n = np.fixed <= nq.fixed ? np : nq;
-      return std::make_pair(static_cast<double>(n.fixed), n.inside ? n.cost : here);
-    };
-    const auto [a, slope_a] = upwind(i - 1, i + 1);
-    const auto [b, slope_b] = upwind(i - W, i + W);
-    if (std::isinf(b) || (!std::isinf(a) && b - a >= 0.5 * (here + slope_a))) {
-      return a + 0.5 * (here + slope_a);
-    }
-    if (std::isinf(a) || a - b >= 0.5 * (here + slope_b)) {
-      return b + 0.5 * (here + slope_b);
-    }
-    const double f = 0.5 * here + 0.25 * (slope_a + slope_b);
-    if (std::abs(a - b) >= f) return std::min(a, b) + f;
-    return 0.5 * (a + b + std::sqrt(2 * f * f - (a - b) * (a - b)));
-  };
-
+// Settles every pixel a seed reaches, in increasing order of its value; solve(i) is the value
+// pixel i takes from its settled neighbours.
+template <typename Solve>
+void march(std::vector<Pixel>& px, std::size_t W, Solve solve) {
   TrialHeap trial(px.size());
-  auto offer = [&](std::size_t i) {
+  // Inlined into the loop below by force: called four times a pixel, as a call it cost the
+  // camera's march a tenth of its time.
+  auto offer = [&](std::size_t i) __attribute__((always_inline)) {
     if (!px[i].open) return;
     const float v = static_cast<float>(solve(i));
     if (v < px[i].z) {
@@ -166,8 +152,8 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
   };
   for (std::size_t i = 0; i < px.size(); ++i) {
     if (!px[i].open) continue;
-    if (px[i - 1].fixed == 0 || px[i + 1].fixed == 0 || px[i - W].fixed == 0 ||
-        px[i + W].fixed == 0) {
+    if (px[i - 1].fixed < kFar || px[i + 1].fixed < kFar || px[i - W].fixed < kFar ||
+        px[i + W].fixed < kFar) {
       offer(i);
     }
   }
@@ -180,16 +166,136 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
     offer(i - W);
     offer(i + W);
   }
+}
 
-  cv::Mat out(h, w, CV_32F);
-  for (int y = 0; y < h; ++y) {
+// The settled value of every pixel inside, through value(settled, x, y); 0 elsewhere.
+template <typename Value>
+cv::Mat settled(const std::vector<Pixel>& px, cv::Size size, Value value) {
+  const int W = size.width + 2;
+  cv::Mat out(size, CV_32F);
+  for (int y = 0; y < size.height; ++y) {
     auto* row = out.ptr<float>(y);
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y + 1) * W + x + 1;
-      row[x] = px[i].inside && !px[i].open ? px[i].z : 0.0f;
+    for (int x = 0; x < size.width; ++x) {
+      const Pixel& p = px[static_cast<std::size_t>(y + 1) * W + x + 1];
+      row[x] = p.inside && !p.open ? value(p.z, x, y) : 0.0f;
     }
   }
   return out;
+}
+
+// The neighbour of i along one axis that the front came from: the settled one of the two with
+// the smaller value (+inf when neither is settled), with its slope (a seed lends pixel i's) and
+// on which side it lies (+1: before i, so that the value grows towards +x or +y).
+struct Upwind {
+  double value;
+  double slope;
+  int side;
+};
+
+Upwind upwind(const std::vector<Pixel>& px, std::size_t i, std::size_t step) {
+  const Pixel& before = px[i - step];
+  const Pixel& after = px[i + step];
+  const bool first = before.fixed <= after.fixed;
+  const Pixel& n = first ? before : after;
+  return {static_cast<double>(n.fixed), n.inside ? n.cost : px[i].cost, first ? 1 : -1};
+}
+
+}  // namespace
+
+cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& seeds,
+                      double spacing) {
+  std::vector<Pixel> px = grid(speed, mask, seeds, spacing, [](int, int) { return 0.0f; });
+  const std::size_t W = static_cast<std::size_t>(mask.cols) + 2;
+  // The upwind quadratic (z - a)^2 + (z - b)^2 = f^2 over the smaller settled neighbour of each
+  // axis; where the two differ by more than f, only the smaller one is upwind. f is the mean of
+  // the slope here and at the upwind neighbours (the trapezoid rule): the slope changes fastest
+  // near a rim, where the value at one end alone underestimates the rise. A seed has no slope of
+  // its own and lends the pixel's.
+  auto solve = [&](std::size_t i) {
+    const float here = px[i].cost;
+    const auto [a, slope_a, side_a] = upwind(px, i, 1);
+    const auto [b, slope_b, side_b] = upwind(px, i, W);
+    if (std::isinf(b) || (!std::isinf(a) && b - a >= 0.5 * (here + slope_a))) {
+      return a + 0.5 * (here + slope_a);
+    }
+    if (std::isinf(a) || a - b >= 0.5 * (here + slope_b)) {
+      return b + 0.5 * (here + slope_b);
+    }
+    const double f = 0.5 * here + 0.25 * (slope_a + slope_b);
+    if (std::abs(a - b) >= f) return std::min(a, b) + f;
+    return 0.5 * (a + b + std::sqrt(2 * f * f - (a - b) * (a - b)));
+  };
+  march(px, W, solve);
+  return settled(px, mask.size(), [](float z, int, int) { return z; });
+}
+
+cv::Mat fast_marching_oblique(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& seeds,
+                              const cv::Vec3d& light, double spacing, double max_slope) {
+  const double lx = light[0], ly = light[1], lz = light[2];
+  if (!(lz > 0.1) || std::abs(cv::norm(light) - 1) > 1e-6) {
+    throw Error(ErrorKind::usage, "fast_marching_oblique: light must be a unit vector, l_z > 0.1");
+  }
+  // u = L . (x, y, z), in units of the grid's spacing until the end; shifted by `floor` so that
+  // it is >= 0 everywhere, as the trial heap's keys must be. A seed is at z = 0.
+  const double floor = std::abs(lx) * mask.cols + std::abs(ly) * mask.rows + 1;
+  auto plane = [&](int x, int y) { return floor + lx * x + ly * y; };
+  std::vector<Pixel> px =
+      grid(speed, mask, seeds, 1.0, [&](int x, int y) { return static_cast<float>(plane(x, y)); });
+  const std::size_t W = static_cast<std::size_t>(mask.cols) + 2;
+  const double top = max_slope;  // the steepest rise of u per grid step
+
+  // The rise of u per grid step along one axis, the front moving towards `side` (+1: +x or +y),
+  // at a pixel of slope F = sqrt(1/S^2 - 1) whose normal has no component across the axis; s is
+  // the lamp's component along the axis. From S = n . L with n = (sin t, 0, cos t) along the axis:
+  // u' = sin(phi) / cos(t_L -+ phi), phi = acos S, which is F S / (c S + side s F S), c = the
+  // lamp's cosine in that plane (cx, cy). Where the denominator vanishes the surface turns
+  // edge-on to the camera.
+  const double cx = std::sqrt(1 - lx * lx), cy = std::sqrt(1 - ly * ly);
+  auto rise = [&](double f, double s, double c, int side) {
+    const double shade = 1 / std::sqrt(1 + f * f), across = f * shade;  // S, sin(phi)
+    const double den = c * shade + side * s * across;
+    return den * top > across ? across / den : top;
+  };
+  // As in the camera's march, a neighbour is upwind only if the one-axis update from the other
+  // does not reach its value. Both upwind: the shading equation in u (g = grad u, z = (u - l_x x -
+  // l_y y) / l_z), S^2 (l_z^2 + (g_x - l_x)^2 + (g_y - l_y)^2) = (1 - l . g)^2, with g_x = side_a
+  // (u - a) and g_y = side_b (u - b), is a quadratic in u. A root is kept if it is upwind of both
+  // neighbours and faces the lamp (l . g <= 1), and no worse than the one-axis updates.
+  auto solve = [&](std::size_t i) {
+    const double here = px[i].cost;
+    const Upwind ax = upwind(px, i, 1), ay = upwind(px, i, W);
+    const double a = ax.value, b = ay.value;
+    const double rise_a = std::isinf(a) ? 0 : rise(0.5 * (here + ax.slope), lx, cx, ax.side);
+    const double rise_b = std::isinf(b) ? 0 : rise(0.5 * (here + ay.slope), ly, cy, ay.side);
+    if (std::isinf(b) || (!std::isinf(a) && b - a >= rise_a)) return a + rise_a;
+    if (std::isinf(a) || a - b >= rise_b) return b + rise_b;
+    const double f = 0.5 * here + 0.25 * (ax.slope + ay.slope);
+    const double s2 = 1 / (1 + f * f);  // S^2
+    // g_x = p u + q, g_y = r u + t; 1 - l . g = m - k u.
+    const double p = ax.side, q = -ax.side * a, r = ay.side, t = -ay.side * b;
+    const double k = lx * p + ly * r, m = 1 - lx * q - ly * t;
+    const double qx = q - lx, ty = t - ly;
+    const double A = s2 * (p * p + r * r) - k * k;
+    const double B = 2 * (s2 * (p * qx + r * ty) + k * m);
+    const double C = s2 * (lz * lz + qx * qx + ty * ty) - m * m;
+    double best = std::numeric_limits<double>::infinity();
+    auto keep = [&](double u) {
+      if (u >= std::max(a, b) && m - k * u >= 0) best = std::min(best, u);
+    };
+    if (std::abs(A) < 1e-12) {
+      if (std::abs(B) > 1e-12) keep(-C / B);
+    } else if (const double disc = B * B - 4 * A * C; disc >= 0) {
+      const double root = std::sqrt(disc);
+      keep((-B + root) / (2 * A));
+      keep((-B - root) / (2 * A));
+    }
+    // A root beyond both one-axis updates is the quadratic's other branch, not a front.
+    return std::min({best, a + rise(f, lx, cx, ax.side), b + rise(f, ly, cy, ay.side)});
+  };
+  march(px, W, solve);
+  return settled(px, mask.size(), [&](float u, int x, int y) {
+    return static_cast<float>((u - plane(x, y)) / lz * spacing);
+  });
 }
 
 }  // namespace shadescan

@@ -6,6 +6,7 @@
 
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
+#include "pipeline/sfs/soft_silhouette.hpp"
 
 namespace shadescan {
 namespace {
@@ -100,6 +101,42 @@ TEST(RimSeeds, SeedOnlyWhereTheSilhouetteIsARim) {
   // color_sfs hands in the distance it computed for the fill: the seeds must not change.
   const cv::Mat given = rim_seeds(shading, mask, 0.5, distance_inside(mask));
   EXPECT_EQ(cv::countNonZero(given != seeds), 0);
+}
+
+TEST(RimSeeds, UnderAnObliqueLampBothSidesOfTheRimAreSeeded) {
+  // A hemisphere lit 25 deg off the axis from the right: S = n . L. Towards the lamp the rim
+  // reads sin 25 = 0.42 and brightens inwards by less than 1.5 times; away from it the first
+  // pixels lie in the attached shadow, dark and not rising. Read as under the camera's lamp
+  // most of the outline fails the test; with the lamp, the whole outline is a rim.
+  const int n = 161, c = 80;
+  const double R = 70, t = 25 * 3.14159265358979323846 / 180;
+  const cv::Vec3d light(std::sin(t), 0, std::cos(t));
+  cv::Mat mask = cv::Mat::zeros(n, n, CV_8U);
+  cv::Mat shading(mask.size(), CV_32F, cv::Scalar(1));
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double dx = x - c, dy = y - c, r2 = dx * dx + dy * dy;
+      if (r2 >= R * R) continue;
+      mask.at<unsigned char>(y, x) = 255;
+      const double s = (dx * light[0] + dy * light[1] + std::sqrt(R * R - r2) * light[2]) / R;
+      shading.at<float>(y, x) = static_cast<float>(std::max(0.02, s));
+    }
+  }
+  const cv::Mat outline = (mask == 0) & [&] {
+    cv::Mat grown;
+    cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_CROSS, {3, 3}));
+    return grown;
+  }();
+  const int total = cv::countNonZero(outline);
+  const cv::Mat camera = rim_seeds(shading, mask, 0.5);
+  const cv::Mat oblique =
+      rim_seeds(shading, mask, 0.5, distance_inside(mask), light, soft_silhouette(mask));
+  EXPECT_LT(cv::countNonZero(camera & outline), total / 2);
+  EXPECT_GT(cv::countNonZero(oblique & outline), total * 95 / 100);
+  // The lamp's side (x > c + 0.9 R) and the shadow's (x < c - 0.9 R), one at a time.
+  EXPECT_EQ(oblique.at<unsigned char>(c, c + 70), 255);
+  EXPECT_EQ(oblique.at<unsigned char>(c, c - 70), 255);
+  EXPECT_EQ(camera.at<unsigned char>(c, c + 70), 0);
 }
 
 TEST(ColorSfs, SampleDepthReadsTheGridAtFullResolutionPixels) {

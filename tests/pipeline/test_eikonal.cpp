@@ -90,5 +90,85 @@ TEST(FastMarching, RefusesMismatchedInputs) {
   EXPECT_THROW(fast_marching(cv::Mat::zeros(10, 10, CV_64F), mask, mask), Error);
 }
 
+// A hemisphere of radius R at the grid's centre lit from `light`: S = max(floor, n . L).
+struct LitHemisphere {
+  cv::Mat mask, speed, depth;
+};
+
+LitHemisphere lit_hemisphere(double R, const cv::Vec3d& light, double floor = 0.02) {
+  const int n = static_cast<int>(2 * R) + 21, c = n / 2;
+  LitHemisphere h{cv::Mat::zeros(n, n, CV_8U), cv::Mat::zeros(n, n, CV_32F),
+                  cv::Mat::zeros(n, n, CV_32F)};
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double dx = x - c, dy = y - c, r2 = dx * dx + dy * dy;
+      if (r2 >= R * R) continue;
+      const double z = std::sqrt(R * R - r2);
+      const double s = std::max(floor, (dx * light[0] + dy * light[1] + z * light[2]) / R);
+      h.mask.at<unsigned char>(y, x) = 255;
+      h.speed.at<float>(y, x) = static_cast<float>(std::sqrt(1 / (s * s) - 1));
+      h.depth.at<float>(y, x) = static_cast<float>(z);
+    }
+  }
+  return h;
+}
+
+double rms_inside(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
+  const cv::Mat d = a - b;
+  return std::sqrt(cv::mean(d.mul(d), mask)[0]);
+}
+
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+cv::Vec3d lamp(double tilt_deg, double azimuth_deg) {
+  const double t = tilt_deg * kDeg, a = azimuth_deg * kDeg;
+  return {std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t)};
+}
+
+TEST(FastMarchingOblique, WithTheLampAtTheCameraIsTheCameraMarch) {
+  const LitHemisphere h = lit_hemisphere(60, {0, 0, 1});
+  const cv::Mat seeds = outside_of(h.mask);
+  const cv::Mat camera = fast_marching(h.speed, h.mask, seeds, 2.0);
+  const cv::Mat oblique = fast_marching_oblique(h.speed, h.mask, seeds, {0, 0, 1}, 2.0, 50);
+  double worst = 0;
+  cv::minMaxLoc(cv::abs(camera - oblique), nullptr, &worst);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_GT(cv::countNonZero(oblique), 10000);
+}
+
+TEST(FastMarchingOblique, RecoversAHemisphereUnderATiltedLamp) {
+  // Lit 20 deg off the axis, down and to the left: the camera's march reads the bright side as
+  // flat and the dark side as steep, and leans the dome away from the lamp; the oblique one
+  // keeps its top over the centre. Compared after removing each solve's offset (the first step
+  // off the silhouette, as above), over the pixels the lamp reaches.
+  const double R = 80;
+  const cv::Vec3d light = lamp(20, 135);
+  const LitHemisphere h = lit_hemisphere(R, light);
+  const cv::Mat seeds = outside_of(h.mask);
+  const cv::Mat camera = fast_marching(h.speed, h.mask, seeds);
+  const cv::Mat oblique = fast_marching_oblique(h.speed, h.mask, seeds, light, 1.0, 50);
+  cv::Mat lit = h.mask.clone();
+  const int c = h.mask.cols / 2;
+  cv::circle(lit, {c, c}, static_cast<int>(0.85 * R), cv::Scalar(0), 0);
+  cv::Mat core = cv::Mat::zeros(h.mask.size(), CV_8U);
+  cv::circle(core, {c, c}, static_cast<int>(0.8 * R), cv::Scalar(255), cv::FILLED);
+  auto error = [&](const cv::Mat& z) {
+    const double offset = cv::mean(h.depth - z, core)[0];
+    return rms_inside(z + offset, h.depth, core);
+  };
+  EXPECT_LT(error(oblique), 0.03 * R);
+  EXPECT_GT(error(camera), 2 * error(oblique));
+  // The top: within 3 px of the centre for the oblique march.
+  cv::Point top;
+  cv::minMaxLoc(oblique, nullptr, nullptr, nullptr, &top, h.mask);
+  EXPECT_LE(cv::norm(top - cv::Point(c, c)), 3.0);
+}
+
+TEST(FastMarchingOblique, RefusesALampBehindTheObject) {
+  const LitHemisphere h = lit_hemisphere(10, {0, 0, 1});
+  EXPECT_THROW(fast_marching_oblique(h.speed, h.mask, outside_of(h.mask), {1, 0, 0}, 1, 50), Error);
+  EXPECT_THROW(fast_marching_oblique(h.speed, h.mask, outside_of(h.mask), {0, 0, 2}, 1, 50), Error);
+}
+
 }  // namespace
 }  // namespace shadescan
