@@ -91,6 +91,69 @@ Fit search_all(const std::vector<RimSample>& samples) {
                 coarse.azimuth - 10 * deg, coarse.azimuth + 10 * deg, 2 * deg);
 }
 
+struct CliffSample {
+  double nx = 0, ny = 0;  // the outline's outward normal
+  double s = 0;           // S 2 px inside
+};
+
+constexpr double kLeastSwing = 0.05;  // of S; the dome swings by 0.13-0.21
+constexpr double kLeastSpread = 0.3;  // of 0.5 round a closed outline
+constexpr double kLargestCliffTilt = 30 * std::numbers::pi / 180;  // beyond a kiosk's lamp
+
+// An outline that is no rim: the object meets the backdrop at one slant sigma all round (a dome,
+// a cap). Its normal there is (sin sigma n_out, cos sigma), so round the outline, under the
+// paper's light (no ambient share),
+//   S = cos sigma cos t + sin sigma sin t cos(theta - azimuth),
+// a sinusoid in the outline's direction theta whose phase is the lamp's azimuth. Fitted as S = A
+// + c n_x + d n_y by least squares, it gives the azimuth, and with B = |(c, d)| the tilt: A^2 /
+// cos^2 t + B^2 / sin^2 t = 1 is a quadratic in cos^2 t. Its two roots swap sigma and t: the
+// smaller angle is taken for the lamp's (a kiosk's lamp is within 25 deg of the axis, a dome's
+// foot steeper). Measured on the two-colour dome (kiosk draws 0-5): azimuth within 2 deg of the
+// lamp's, tilt 11-17 deg against 17-22 (the ambient share, left out, flattens the sinusoid).
+// A swing below kLeastSwing is left alone: a plate's edge (the sphere-on-plate) swings by
+// 0.03, which the plate's flat face does not explain; read as a lamp it was 13-34 deg off in
+// azimuth, and on kiosk draw 6 the march under it made the scene worse (0.098 -> 0.186).
+// An outline that faces one way more than others (a part cut by the frame's edge) says nothing.
+LightEstimate cliff_lamp(const std::vector<CliffSample>& outline) {
+  LightEstimate none;
+  if (outline.size() < 100) return none;
+  cv::Matx33d ata = cv::Matx33d::zeros();
+  cv::Vec3d atb(0, 0, 0);
+  for (const CliffSample& c : outline) {
+    const cv::Vec3d r(1, c.nx, c.ny);
+    ata += r * r.t();
+    atb += r * c.s;
+  }
+  const double n = static_cast<double>(outline.size());
+  // Round a closed outline the normal's directions have covariance I / 2.
+  const cv::Matx22d spread(ata(1, 1) / n, ata(1, 2) / n, ata(2, 1) / n, ata(2, 2) / n);
+  cv::Vec2d eig;
+  cv::eigen(spread, eig);
+  cv::Vec3d abc;
+  if (std::min(eig[0], eig[1]) < kLeastSpread || !cv::solve(ata, atb, abc, cv::DECOMP_CHOLESKY))
+    return none;
+  double sq = 0;
+  for (const CliffSample& c : outline) {
+    const double e = c.s - (abc[0] + abc[1] * c.nx + abc[2] * c.ny);
+    sq += e * e;
+  }
+  const double A = abc[0], B = std::hypot(abc[1], abc[2]);
+  // A swing round the outline within its noise has no azimuth (a plate under the camera's lamp).
+  const double residual = std::sqrt(sq / n);
+  if (B < std::max(kLeastSwing, 3 * residual * std::sqrt(2 / n))) return none;
+  const double sum = 1 + A * A - B * B, disc = sum * sum - 4 * A * A;
+  if (A <= 0 || disc < 0) return none;
+  const double tilt = std::acos(std::sqrt(std::clamp(0.5 * (sum + std::sqrt(disc)), 0.0, 1.0)));
+  if (tilt > kLargestCliffTilt) return none;
+  const double azimuth = std::atan2(abc[2], abc[1]);
+  LightEstimate out;
+  out.direction = {std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth),
+                   std::cos(tilt)};
+  out.samples = static_cast<int>(outline.size());
+  out.residual = residual;
+  return out;
+}
+
 }  // namespace
 
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
@@ -101,10 +164,12 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   cv::Sobel(soft, gx, CV_32F, 1, 0);
   cv::Sobel(soft, gy, CV_32F, 0, 1);
   std::vector<RimSample> rim;
+  std::vector<CliffSample> outline;
   std::size_t border = 0;
   constexpr int kEdge = 3;  // an object cut by the frame's edge has no rim there
   constexpr double kProbe = 3;
   constexpr double kCliffRise = 0.02, kCliffShading = 0.5;
+  constexpr double kCliffProbe = 2;
   for (int y = kEdge; y < mask.rows - kEdge; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* d = inside_by.ptr<float>(y);
@@ -124,6 +189,12 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
       if (ix < 0 || iy < 0 || ix >= mask.cols || iy >= mask.rows) continue;
       if (mask.at<unsigned char>(iy, ix) == 0) continue;
       const double s1 = s[x], s4 = shading.at<float>(iy, ix);
+      {
+        const int jx = static_cast<int>(std::lround(x - kCliffProbe * nx)),
+                  jy = static_cast<int>(std::lround(y - kCliffProbe * ny));
+        if (mask.at<unsigned char>(jy, jx) != 0)
+          outline.push_back({nx, ny, shading.at<float>(jy, jx)});
+      }
       // A cliff: lit like a face up to its edge, where a rim would be darker than inside.
       ++border;
       if (s4 - s1 < kCliffRise && s1 > kCliffShading) continue;
@@ -133,7 +204,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   LightEstimate out;
   // Too little outline to say anything of the lamp; or mostly cliffs, more than the trimmed fit
   // below can leave out (a third).
-  if (rim.size() < 40 || 3 * rim.size() < 2 * border) return out;
+  if (rim.size() < 40 || 3 * rim.size() < 2 * border) return cliff_lamp(outline);
   // A thousand rim pixels are as good as all of them for three numbers, and cost a millisecond.
   if (rim.size() > 1500) {
     std::vector<RimSample> few;
@@ -167,7 +238,8 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
     double deepest = 0;
     cv::minMaxLoc(inside_by, nullptr, &deepest, nullptr, nullptr, mask);
     const double lit = (1 - fit.ambient) * std::cos(fit.tilt);
-    if (k <= 0 || 2 * (lit / k) * (lit / k) > kLargestRimRadius * deepest) return out;
+    if (k <= 0 || 2 * (lit / k) * (lit / k) > kLargestRimRadius * deepest)
+      return cliff_lamp(outline);
   }
   out.direction = {std::sin(fit.tilt) * std::cos(fit.azimuth),
                    std::sin(fit.tilt) * std::sin(fit.azimuth), std::cos(fit.tilt)};

@@ -12,14 +12,17 @@ namespace shadescan {
 struct LightEstimate {
   cv::Vec3d direction{0, 0, 1};  // unit; x right, y down, z towards the camera
   double ambient = 0;            // share of S that comes from everywhere, 0..0.9
-  int samples = 0;               // rim pixels the fit kept; 0: no estimate (direction on axis)
-  double residual = 0;           // RMS of S about the fit on those pixels
+  int samples = 0;      // rim (or cliff) pixels the fit kept; 0: no estimate (direction on axis)
+  double residual = 0;  // RMS of S about the fit on those pixels
 };
 
 // shading: S = V / albedo (CV_32F, the paint's brightest point 1); mask: the object (CV_8U);
 // inside_by: distance_inside(mask). Cliffs (a plate's edge, where S is the face's) and pixels at
 // the frame's edge are outliers of the rim's law and are trimmed from the fit. soft:
 // soft_silhouette(mask) if the caller has it, else computed here.
+// An outline that shows no rim (mostly cliffs, or S rising too slowly for a rim) is read as a
+// cliff of one slant all round instead, whose S varies with the lamp's azimuth: the estimate
+// then has no ambient share, and `residual` is that sinusoid's.
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
                              const cv::Mat& soft = {});
 

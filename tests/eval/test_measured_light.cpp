@@ -74,6 +74,37 @@ TEST(LightEstimate, AnOutlineOfCliffsShowsNoLamp) {
   EXPECT_EQ(estimate_light(flat, scene.mask, inside).samples, 0);
 }
 
+TEST(LightEstimate, ReadsTheLampFromAnOutlineThatIsNoRim) {
+  // The two-colour dome meets the backdrop at 48 deg all round: no rim, so the rim's law shows no
+  // lamp, but S round the outline swings with the lamp's azimuth (lit side, shaded side). Draws
+  // 3 and 4 are the ones whose dome the camera's lamp twisted (NRMSE 0.19 and 0.16).
+  for (int variant : {3, 4}) {
+    const synth::KioskCapture k = synth::kiosk_for("two-colour-dome", variant);
+    const synth::Scene scene = synth::kiosk_capture(synth::make_scene("two-colour-dome"), k);
+    const Reconstruction r = reconstruct(scene.image, color_sfs("estimate"));
+    ASSERT_TRUE(r.light) << variant;
+    const cv::Vec3d truth = synth::lamp_direction(k);
+    const double azimuth = std::atan2((*r.light)[1], (*r.light)[0]) * 180 / std::numbers::pi;
+    const double true_azimuth = std::atan2(truth[1], truth[0]) * 180 / std::numbers::pi;
+    EXPECT_NEAR(std::remainder(azimuth - true_azimuth, 360.0), 0.0, 5.0) << variant;
+    EXPECT_LT(degrees_between(*r.light, truth), 8.0) << variant;
+    EXPECT_GT(degrees_between(*r.light, {0, 0, 1}), 8.0) << variant << ": a lamp off the axis";
+    Params fused = color_sfs("estimate");
+    fused.sfs_prior = "inflation";
+    EXPECT_LT(nrmse(scene, fused), 0.06) << variant;
+  }
+}
+
+TEST(LightEstimate, APlatesEdgeSwingsTooLittleToShowALamp) {
+  // Through the kiosk camera the sphere-on-plate's outline (its plate's edge) swings by about
+  // 0.03 round the outline: too little, and not the lamp's (13-34 deg off in azimuth when read).
+  for (int variant : {0, 6}) {
+    const synth::KioskCapture k = synth::kiosk_for("sphere-plate", variant);
+    const synth::Scene scene = synth::kiosk_capture(synth::make_scene("sphere-plate"), k);
+    EXPECT_FALSE(reconstruct(scene.image, color_sfs("estimate")).light) << variant;
+  }
+}
+
 TEST(LightEstimate, CameraLightMakesNoEstimate) {
   const synth::Scene scene = synth::make_scene("lettered-dome");
   EXPECT_FALSE(reconstruct(scene.image, color_sfs("camera")).light);
