@@ -87,7 +87,21 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   auto is_rim = [&](cv::Point p) {
     const double e = in_plane(p);
     auto camera_like = [&](cv::Point q) { return (shading.at<float>(q) - e) / lz; };
-    const double here = std::max(0.0, camera_like(p));
+    double here = std::max(0.0, camera_like(p));
+    // Towards the lamp what is left at the rim is the difference of two near numbers (S and its
+    // in-plane part, up to 0.42), and a pixel half on the paper adds the paper's brightness:
+    // the least of the border pixels around is read instead (kiosk draws 0 and 1: two-objects'
+    // shading alone 0.112 / 0.116 -> 0.095 / 0.082).
+    if (oblique) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const cv::Point q(p.x + dx, p.y + dy);
+          if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h || mask.at<unsigned char>(q) == 0)
+            continue;
+          if (inside_by.at<float>(q) <= 1.5f) here = std::min(here, std::max(0.0, camera_like(q)));
+        }
+      }
+    }
     if (here >= rim_shading) return false;
     double least = 2;
     for (int dy = -kProbe - 1; dy <= kProbe + 1; ++dy) {

@@ -137,6 +137,24 @@ TEST(RimSeeds, UnderAnObliqueLampBothSidesOfTheRimAreSeeded) {
   EXPECT_EQ(oblique.at<unsigned char>(c, c + 70), 255);
   EXPECT_EQ(oblique.at<unsigned char>(c, c - 70), 255);
   EXPECT_EQ(camera.at<unsigned char>(c, c + 70), 0);
+
+  // Every other border pixel half on the paper (brighter by 0.3, as a pixel of the edge mixing in
+  // the backdrop reads): the lamp's side is still a rim, read at the darker pixels beside.
+  cv::Mat inner;
+  cv::erode(mask, inner, cv::Mat());
+  cv::Mat mixed = shading.clone();
+  for (int y = 0; y < n; ++y) {
+    for (int x = (y % 2); x < n; x += 2) {
+      if (mask.at<unsigned char>(y, x) != 0 && inner.at<unsigned char>(y, x) == 0)
+        mixed.at<float>(y, x) = std::min(1.0f, mixed.at<float>(y, x) + 0.3f);
+    }
+  }
+  const cv::Mat edgy =
+      rim_seeds(mixed, mask, 0.5, distance_inside(mask), light, soft_silhouette(mask));
+  cv::Mat lamp_side = outline.clone();
+  lamp_side(cv::Rect(0, 0, c + 30, n)).setTo(0);
+  EXPECT_GT(cv::countNonZero(edgy & lamp_side),
+            cv::countNonZero(lamp_side) * 4 / 5);  // 2 / 5 without
 }
 
 TEST(ColorSfs, SampleDepthReadsTheGridAtFullResolutionPixels) {
