@@ -36,7 +36,8 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 // distance: distance_inside(mask) if the caller has it already, else computed here.
 // Under a lamp off the axis (light, with soft = soft_silhouette(mask) for the outline's normals)
 // shading is n . L, and a rim pixel reads the lamp's part in the image plane, n_out . L, on top:
-// that part is taken off and the rest divided by l_z before the test.
+// that part is taken off and the rest divided by l_z before the test, read at the darkest border
+// pixel around; an outline still dark 3 px in lies in the attached shadow and is a rim too.
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
                   const cv::Mat& distance = {}, const cv::Vec3d& light = {0, 0, 1},
                   const cv::Mat& soft = {});
