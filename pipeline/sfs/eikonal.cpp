@@ -235,10 +235,10 @@ cv::Mat fast_marching_oblique(const cv::Mat& speed, const cv::Mat& mask, const c
   if (!(lz > 0.1) || std::abs(cv::norm(light) - 1) > 1e-6) {
     throw Error(ErrorKind::usage, "fast_marching_oblique: light must be a unit vector, l_z > 0.1");
   }
-  // u = L . (x, y, z), in units of the grid's spacing until the end; shifted by `floor` so that
+  // u = L . (x, y, z), in units of the grid's spacing until the end; shifted by `offset` so that
   // it is >= 0 everywhere, as the trial heap's keys must be. A seed is at z = 0.
-  const double floor = std::abs(lx) * mask.cols + std::abs(ly) * mask.rows + 1;
-  auto plane = [&](int x, int y) { return floor + lx * x + ly * y; };
+  const double offset = std::abs(lx) * mask.cols + std::abs(ly) * mask.rows + 1;
+  auto plane = [&](int x, int y) { return offset + lx * x + ly * y; };
   std::vector<Pixel> px =
       grid(speed, mask, seeds, 1.0, [&](int x, int y) { return static_cast<float>(plane(x, y)); });
   const std::size_t W = static_cast<std::size_t>(mask.cols) + 2;
