@@ -37,8 +37,51 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
   return s;
 }
 
+namespace {
+
+// The rim/cliff decision of every border pixel, taken again as the majority of the kVote pixels
+// either side of it along the traced outline: one stray pixel of either kind on a long stretch of
+// the other (a speck of noise, a pixel of the cast shadow) does not flip the outline there.
+constexpr int kVote = 3;
+
+void vote_along_outlines(const cv::Mat& mask, cv::Mat& rim) {
+  std::vector<std::vector<cv::Point>> outlines;
+  cv::findContours(mask, outlines, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  cv::Mat voted = cv::Mat::zeros(mask.size(), CV_8U);  // 1: a cliff, 2: a rim
+  std::vector<int> sum;
+  for (const auto& line : outlines) {
+    const int n = static_cast<int>(line.size());
+    const int half = std::min(kVote, (n - 1) / 2);
+    sum.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (int i = 0; i < n; ++i) sum[i + 1] = sum[i] + rim.at<unsigned char>(line[i]);
+    // Rim pixels among line[from .. to], the outline closed on itself.
+    auto rims = [&](int from, int to) {
+      if (from < 0) return sum[to + 1] + sum[n] - sum[n + from];
+      if (to >= n) return sum[n] - sum[from] + sum[to - n + 1];
+      return sum[to + 1] - sum[from];
+    };
+    for (int i = 0; i < n; ++i) {
+      const bool is_rim = 2 * rims(i - half, i + half) > 2 * half + 1;
+      auto& v = voted.at<unsigned char>(line[i]);
+      // A pixel two outlines pass (a neck one pixel wide) is a rim if either says so.
+      v = std::max<unsigned char>(v, is_rim ? 2 : 1);
+    }
+  }
+  // Border pixels no traced outline passed keep their own decision.
+  for (int y = 0; y < rim.rows; ++y) {
+    const auto* v = voted.ptr<unsigned char>(y);
+    auto* r = rim.ptr<unsigned char>(y);
+    for (int x = 0; x < rim.cols; ++x) {
+      if (v[x] != 0) r[x] = v[x] == 2 ? 1 : 0;
+    }
+  }
+}
+
+}  // namespace
+
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
-                  const cv::Mat& distance, const cv::Vec3d& light, const cv::Mat& soft) {
+                  const cv::Mat& distance, const cv::Vec3d& light, const cv::Mat& soft,
+                  const cv::Mat& bgr) {
   cv::Mat parts;
   const int count = cv::connectedComponents(mask, parts, 4, CV_32S);
   const int w = mask.cols, h = mask.rows;
@@ -50,15 +93,18 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
 
   cv::Mat seeds = cv::Mat::zeros(mask.size(), CV_8U);
   std::vector<char> has_rim(static_cast<std::size_t>(count), 0);
-  auto seed_outside = [&](int x, int y) {
-    const cv::Point around[] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
-    bool any = false;
+  auto outside = [&](cv::Point p, auto&& each) {
+    const cv::Point around[] = {{p.x - 1, p.y}, {p.x + 1, p.y}, {p.x, p.y - 1}, {p.x, p.y + 1}};
     for (const cv::Point& q : around) {
-      if (q.x >= 0 && q.y >= 0 && q.x < w && q.y < h && mask.at<unsigned char>(q) == 0) {
-        seeds.at<unsigned char>(q) = 255;
-        any = true;
-      }
+      if (q.x >= 0 && q.y >= 0 && q.x < w && q.y < h && mask.at<unsigned char>(q) == 0) each(q);
     }
+  };
+  auto seed_outside = [&](cv::Point p) {
+    bool any = false;
+    outside(p, [&](cv::Point q) {
+      seeds.at<unsigned char>(q) = 255;
+      any = true;
+    });
     return any;
   };
   // Towards an occluding rim S falls like sqrt(distance to the contour), so a few px inside it is
@@ -69,6 +115,19 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   // Turned away from an oblique lamp, a rim's first pixels are all in the attached shadow, where
   // S' stays below this (kiosk draws 0 and 1: 0.2 seeded better than 0.1).
   constexpr double kAttachedShadow = 0.2;
+  // Only an outline turned away from the lamp (n_out . L below this share of |L_xy|) can be in
+  // the attached shadow. Near a corner the probe reaches the shadowed side round it: at the foot
+  // of a vase lit from above the side, a cliff's first 8 px were taken for rims, and the march
+  // from their z = 0 cost the vase 0.05 -> 0.12 with its true shading (kiosk draw 1).
+  constexpr double kTurnedAway = -0.5;
+  // A border pixel darker than inside may only be mixing the object with a darker backdrop (a
+  // cast shadow beside a vase's foot read 0.57 of the face's S there). Beside a darker backdrop
+  // the law is read one ring further in: from the second ring to the probe's (1.5 and 2.5 px
+  // from the edge) S rises by sqrt(2.5 / 1.5) = 1.29 at a rim, hardly at all across a cliff.
+  constexpr double kRimRise = 1.5, kMixedRimRise = 1.2;
+  // Chromaticity apart: a paint's own pixels scatter by 0.03 (sfs_chroma_tolerance); at 0.08 the
+  // two-colour dome's shadowed foot was read as its own paint (0.024 -> 0.039, kiosk draw 0).
+  constexpr double kOtherColour = 0.05;
   // Under a lamp off the axis a rim reads n_out . L, where n_out is the outline's outward normal
   // in the image plane: up to sin(tilt) on the side towards the lamp. What is left of S after
   // that part, over l_z, rises inwards as S does under the camera's lamp.
@@ -78,55 +137,84 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
     cv::Sobel(soft, gx, CV_32F, 1, 0);
     cv::Sobel(soft, gy, CV_32F, 0, 1);
   }
-  auto in_plane = [&](cv::Point p) {
+  const double lxy = std::hypot(light[0], light[1]);
+  // n_out . L / |L_xy|: 1 where the outline faces the lamp, -1 where it turns straight away.
+  auto facing = [&](cv::Point p) {
     if (!oblique) return 0.0;
     const double dx = gx.at<float>(p), dy = gy.at<float>(p), len = std::hypot(dx, dy);
-    return len < 1e-6 ? 0.0 : std::max(0.0, -(dx * light[0] + dy * light[1]) / len);
+    return len < 1e-6 ? 0.0 : -(dx * light[0] + dy * light[1]) / (len * lxy);
   };
   const double lz = oblique ? light[2] : 1.0;
+  // A 4-neighbour outside darker than the pixel (in V, as S was read) and of another colour:
+  // the backdrop, not the object's own edge that the mask left out (a clean rim's last, darkest
+  // pixels, read as mixed, cost the clean vase 0.049 -> 0.176).
+  auto chroma = [&](cv::Point q) {
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(q);
+    return cv::Vec2d(c[0], c[1]) / std::max(c[0] + c[1] + c[2], 1);
+  };
+  auto darker_outside = [&](cv::Point p) {
+    if (bgr.type() != CV_8UC3) return false;
+    bool darker = false;
+    const cv::Vec3b own = bgr.at<cv::Vec3b>(p);
+    const int v = std::max({own[0], own[1], own[2]});
+    const cv::Vec2d own_chroma = chroma(p);
+    outside(p, [&](cv::Point q) {
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(q);
+      darker = darker || (std::max({c[0], c[1], c[2]}) < v &&
+                          cv::norm(chroma(q) - own_chroma) > kOtherColour);
+    });
+    return darker;
+  };
   auto is_rim = [&](cv::Point p) {
-    const double e = in_plane(p);
+    const double e = oblique ? std::max(0.0, facing(p) * lxy) : 0.0;
     auto camera_like = [&](cv::Point q) { return (shading.at<float>(q) - e) / lz; };
-    double here = std::max(0.0, camera_like(p));
-    // Towards the lamp what is left at the rim is the difference of two near numbers (S and its
-    // in-plane part, up to 0.42), and a pixel half on the paper adds the paper's brightness:
-    // the least of the border pixels around is read instead (kiosk draws 0 and 1: two-objects'
-    // shading alone 0.112 / 0.116 -> 0.095 / 0.082).
-    if (oblique) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
+    // The least of camera_like over the pixels within `reach` of p lying lo..hi px inside; 2 if
+    // there are none.
+    auto ring = [&](int reach, float lo, float hi) {
+      double least = 2;
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dx = -reach; dx <= reach; ++dx) {
           const cv::Point q(p.x + dx, p.y + dy);
-          if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h || mask.at<unsigned char>(q) == 0)
-            continue;
-          if (inside_by.at<float>(q) <= 1.5f) here = std::min(here, std::max(0.0, camera_like(q)));
+          if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
+          const float d = inside_by.at<float>(q);
+          if (d >= lo && d <= hi) least = std::min(least, camera_like(q));
         }
       }
+      return least;
+    };
+    const bool mixed = darker_outside(p);
+    double here = 0;
+    if (mixed) {
+      here = std::max(0.0, ring(2, 1.5f, 2.5f));
+    } else {
+      here = std::max(0.0, camera_like(p));
+      // Towards the lamp what is left at the rim is the difference of two near numbers (S and
+      // its in-plane part, up to 0.42), and a pixel half on the paper adds the paper's
+      // brightness: the least of the border pixels around is read instead (kiosk draws 0 and 1:
+      // two-objects' shading alone 0.112 / 0.116 -> 0.095 / 0.082).
+      if (oblique) here = std::min(here, std::max(0.0, ring(1, 0.5f, 1.5f)));
     }
+    if (here > 1.5) return true;  // no second ring: too thin to probe, keep the rim
     if (here >= rim_shading) return false;
-    double least = 2;
-    for (int dy = -kProbe - 1; dy <= kProbe + 1; ++dy) {
-      for (int dx = -kProbe - 1; dx <= kProbe + 1; ++dx) {
-        const cv::Point q(p.x + dx, p.y + dy);
-        if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
-        const float d = inside_by.at<float>(q);
-        if (d >= kProbe - 0.5f && d <= kProbe + 1.0f) least = std::min(least, camera_like(q));
-      }
-    }
+    const double least = ring(kProbe + 1, kProbe - 0.5f, kProbe + 1.0f);
     if (least > 1.5) return true;  // too thin to probe: keep the rim
-    if (oblique && least < kAttachedShadow) return true;
-    return least >= 1.5 * here;
+    if (oblique && least < kAttachedShadow && facing(p) < kTurnedAway) return true;
+    return least >= (mixed ? kMixedRimRise : kRimRise) * here;
   };
   std::vector<cv::Point> edge;
   cv::findNonZero(border, edge);
+  cv::Mat rim = cv::Mat::zeros(mask.size(), CV_8U);
+  for (const cv::Point& p : edge) rim.at<unsigned char>(p) = is_rim(p) ? 1 : 0;
+  vote_along_outlines(mask, rim);
   for (const cv::Point& p : edge) {
-    if (is_rim(p) && seed_outside(p.x, p.y)) {
+    if (rim.at<unsigned char>(p) != 0 && seed_outside(p)) {
       has_rim[static_cast<std::size_t>(parts.at<int>(p))] = 1;
     }
   }
   for (const cv::Point& p : edge) {
     if (has_rim[static_cast<std::size_t>(parts.at<int>(p))]) continue;
     // A part that reaches the frame's edge with nothing outside has its edge pixels as seeds.
-    if (!seed_outside(p.x, p.y)) seeds.at<unsigned char>(p) = 255;
+    if (!seed_outside(p)) seeds.at<unsigned char>(p) = 255;
   }
   return seeds;
 }
@@ -193,10 +281,12 @@ void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask
 // at the camera), and within kLeastTilt of the axis the camera's march is kept (a threshold of
 // the correction this march replaced, not measured again). And a rim that follows the law less
 // closely than kLeastFit (RMS of S; the scanned animals' rims, with legs, fur and folds, fit to
-// 0.07-0.16, the smooth scenes' to 0.01-0.07 at kiosk noise) gives a lamp too rough to solve
-// by: it is reported, not used.
+// 0.05-0.16, the smooth scenes' to 0.01-0.08 at kiosk noise) gives a lamp too rough to solve
+// by: it is reported, not used. At 0.07 the vase's rim (0.08 on kiosk draw 0) was left out,
+// and its shading with it; since the rims' test reads a rim beside a cast shadow one ring in,
+// 0.1 takes it and no scanned mean moves by more than 0.001 (kiosk draws 0 and 1).
 constexpr double kLeastAmbient = 0.1;
-constexpr double kLeastFit = 0.07;
+constexpr double kLeastFit = 0.1;
 constexpr double kLeastTilt = 5 * std::numbers::pi / 180;
 
 bool tilted(const LightEstimate& light) {
@@ -304,7 +394,7 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   }
   const bool oblique = lamp[2] < 1;
   const cv::Mat seeds = rim_seeds(out.shading, mask, params.sfs_rim_shading, inside_by, lamp,
-                                  oblique ? soft : cv::Mat());
+                                  oblique ? soft : cv::Mat(), bgr);
   if (params.sfs_smooth > 0) {
     // Near S = 1 the slope sqrt(1/S^2 - 1) is infinitely sensitive to S: noise of 1 % on a flat
     // face reads as slopes of 0.14. S, unlike V, is continuous across paint borders, so it is

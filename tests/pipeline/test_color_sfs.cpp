@@ -157,6 +157,112 @@ TEST(RimSeeds, UnderAnObliqueLampBothSidesOfTheRimAreSeeded) {
             cv::countNonZero(lamp_side) * 4 / 5);  // 2 / 5 without
 }
 
+// A bar 60 px tall: its left half a cylinder lying along it (a rim top and bottom, S rising
+// inwards over a radius of 30 px), its right half a face of S = 0.6 ending in a cliff. Pictured
+// (bgr) in a terracotta paint on grey paper.
+struct Bar {
+  cv::Mat mask, shading, bgr;
+};
+
+const cv::Vec3d kTerracotta(60, 110, 200);  // BGR at S = 1
+
+cv::Vec3b paint(double s) { return cv::Vec3b(cv::Vec3d(kTerracotta * s)); }
+
+Bar cylinder_and_cliff() {
+  Bar b;
+  b.mask = cv::Mat::zeros(80, 80, CV_8U);
+  b.mask(cv::Rect(10, 10, 60, 60)).setTo(255);
+  b.shading = cv::Mat(b.mask.size(), CV_32F, cv::Scalar(1));
+  b.bgr = cv::Mat(b.mask.size(), CV_8UC3, cv::Scalar::all(200));
+  for (int y = 10; y < 70; ++y) {
+    for (int x = 10; x < 70; ++x) {
+      const double d = std::min(y - 10, 69 - y) + 0.5;  // px from the long sides
+      const double t = 1 - d / 30;
+      const double s = x < 40 ? std::sqrt(1 - t * t) : 0.6;
+      b.shading.at<float>(y, x) = static_cast<float>(s);
+      b.bgr.at<cv::Vec3b>(y, x) = paint(s);
+    }
+  }
+  return b;
+}
+
+TEST(RimSeeds, ACliffBesideADarkerBackdropIsNoRim) {
+  // Below the bar a cast shadow on the paper; the cliff's bottom pixels mix the face with it.
+  Bar b = cylinder_and_cliff();
+  b.bgr(cv::Rect(0, 70, 80, 10)).setTo(cv::Scalar::all(25));
+  b.shading(cv::Rect(40, 69, 30, 1)).setTo(0.35);
+  b.bgr(cv::Rect(40, 69, 30, 1)).setTo(cv::Scalar(40, 60, 100));
+  const cv::Mat blind = rim_seeds(b.shading, b.mask, 0.5);
+  const cv::Mat seen = rim_seeds(b.shading, b.mask, 0.5, {}, {0, 0, 1}, {}, b.bgr);
+  const cv::Rect under_cliff(45, 70, 20, 1), under_cylinder(15, 70, 20, 1);
+  EXPECT_EQ(cv::countNonZero(blind(under_cliff)), 20);  // read as a rim: 0.6 / 0.35 = 1.7
+  EXPECT_EQ(cv::countNonZero(seen(under_cliff)), 0);
+  // The cylinder's rim beside the shadow is still one, and so is its rim beside the paper.
+  EXPECT_EQ(cv::countNonZero(seen(under_cylinder)), 20);
+  EXPECT_EQ(cv::countNonZero(seen(cv::Rect(15, 9, 20, 1))), 20);
+  EXPECT_EQ(cv::countNonZero(seen(cv::Rect(45, 9, 20, 1))), 0);
+}
+
+TEST(RimSeeds, TheObjectsOwnEdgeOutsideTheMaskIsNoBackdrop) {
+  // A rim whose darkest pixels the mask left out: S 0.2 at the border, 0.4, then 0.45 inwards,
+  // and beyond the border the paint at 0.1. Read one ring in (0.45 / 0.4) it would be no rim;
+  // the pixel outside is the paint's own, so the border is read (0.45 / 0.2).
+  Bar b = cylinder_and_cliff();
+  for (int x = 10; x < 40; ++x) {
+    const double s[] = {0.2, 0.4, 0.45, 0.45, 0.45, 0.45};
+    for (int i = 0; i < 6; ++i) {
+      b.shading.at<float>(10 + i, x) = static_cast<float>(s[i]);
+      b.bgr.at<cv::Vec3b>(10 + i, x) = paint(s[i]);
+    }
+    b.bgr.at<cv::Vec3b>(9, x) = paint(0.1);
+  }
+  const cv::Rect above(15, 9, 20, 1);
+  EXPECT_EQ(cv::countNonZero(rim_seeds(b.shading, b.mask, 0.5, {}, {0, 0, 1}, {}, b.bgr)(above)),
+            20);
+  // The same darkness in the paper's grey is the backdrop: the border may be mixing with it.
+  b.bgr(cv::Rect(10, 9, 30, 1)).setTo(cv::Scalar::all(15));
+  EXPECT_EQ(cv::countNonZero(rim_seeds(b.shading, b.mask, 0.5, {}, {0, 0, 1}, {}, b.bgr)(above)),
+            0);
+  // Lit paper, brighter than the border, darkens nothing: the border is read.
+  b.bgr(cv::Rect(10, 9, 30, 1)).setTo(cv::Scalar::all(200));
+  EXPECT_EQ(cv::countNonZero(rim_seeds(b.shading, b.mask, 0.5, {}, {0, 0, 1}, {}, b.bgr)(above)),
+            20);
+}
+
+TEST(RimSeeds, OneStrayPixelDoesNotFlipTheOutline) {
+  Bar b = cylinder_and_cliff();
+  b.shading.at<float>(10, 55) = 0.2f;  // a dark speck on the cliff's edge: alone, a rim
+  b.shading.at<float>(10, 25) = 0.6f;  // a bright one on the cylinder's rim: alone, a cliff
+  const cv::Mat seeds = rim_seeds(b.shading, b.mask, 0.5);
+  EXPECT_EQ(seeds.at<unsigned char>(9, 55), 0);
+  EXPECT_EQ(seeds.at<unsigned char>(9, 25), 255);
+  EXPECT_EQ(cv::countNonZero(seeds(cv::Rect(15, 9, 20, 1))), 20);
+  EXPECT_EQ(cv::countNonZero(seeds(cv::Rect(45, 9, 20, 1))), 0);
+}
+
+TEST(RimSeeds, ACliffFacingTheLampIsNotInTheAttachedShadow) {
+  // An upright cylinder of radius 40 cut off at its top and bottom (cliffs), lit 20 deg off the
+  // axis from below. Near the bottom corners the probe 3 px in reaches the sides' dark pixels,
+  // but the bottom faces the lamp: no attached shadow there.
+  const double t = 20 * 3.14159265358979323846 / 180;
+  const cv::Vec3d light(0, std::sin(t), std::cos(t));
+  cv::Mat mask = cv::Mat::zeros(140, 120, CV_8U);
+  mask(cv::Rect(20, 10, 80, 120)).setTo(255);
+  cv::Mat shading(mask.size(), CV_32F, cv::Scalar(1));
+  for (int y = 10; y < 130; ++y) {
+    for (int x = 20; x < 100; ++x) {
+      const double nx = (x - 59.5) / 40, nz = std::sqrt(std::max(0.0, 1 - nx * nx));
+      shading.at<float>(y, x) = static_cast<float>(std::max(0.02, nz * light[2]));
+    }
+  }
+  const cv::Mat seeds =
+      rim_seeds(shading, mask, 0.5, distance_inside(mask), light, soft_silhouette(mask));
+  EXPECT_EQ(seeds.at<unsigned char>(70, 19), 255);  // the sides are rims
+  EXPECT_EQ(seeds.at<unsigned char>(70, 100), 255);
+  EXPECT_LE(cv::countNonZero(seeds(cv::Rect(20, 130, 80, 1))), 8);
+  EXPECT_EQ(cv::countNonZero(seeds(cv::Rect(30, 130, 60, 1))), 0);
+}
+
 TEST(ColorSfs, SampleDepthReadsTheGridAtFullResolutionPixels) {
   // Grid point j sits on pixel 2 j + 1 for a factor of 2: pixel 5 is grid 2, pixel 6 halfway.
   cv::Mat grid(4, 4, CV_32F);
