@@ -385,9 +385,13 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   fill_unreadable(out.shading, value, mask, inside_by, out.materials, out.albedo);
   // The lamp the march solves under: the camera's unless a trusted rim fit says otherwise.
   cv::Vec3d lamp(0, 0, 1);
+  // The shading corrected for a kiosk's light, a lamp and ambient light both, as the rim showed
+  // them (a clean render's rough rims read a tilt that is not there, with no ambient share).
+  bool solved_by_light = false;
   if (estimate) {
     out.light = estimate_light(out.shading, mask, inside_by, soft);
     if (out.light.samples > 0 && out.light.residual <= kLeastFit) {
+      solved_by_light = out.light.ambient >= kLeastAmbient;
       take_off_ambient(out.shading, mask, out.light, params.sfs_min_shading);
       if (tilted(out.light)) lamp = out.light.direction;
     }
@@ -424,9 +428,14 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   }
   if (params.sfs_prior == "inflation") {
     // Under a light other than the paper's the solve rests on the lamp's estimate, or on the
-    // camera's lamp where a rough rim fit gave none to solve by: the silhouette then weighs more.
+    // camera's lamp where a rough rim fit gave none to solve by: the silhouette then weighs more,
+    // less so where that light was solved by and the paints are paints, not pieces of the frame's
+    // colours (without the ambient share's condition, clean scanned animals, whose rims read a
+    // tilt and whose 2-4 paints settle, were taken at three quarters: clean mean 0.1454 ->
+    // 0.1462).
     out.shading_share = fuse_with_inflation(out.depth, mask, inflation(mask, inside_by), f,
-                                            departs_from_paper(out.light));
+                                            departs_from_paper(out.light),
+                                            solved_by_light && out.materials.settled);
   }
   return out;
 }

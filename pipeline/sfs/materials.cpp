@@ -87,6 +87,7 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
   for (std::size_t i = 0; i < picked.size(); i += kPreviewStep) preview.push_back(picked[i]);
 
   std::vector<cv::Vec2f> centres;
+  bool settled = false;
   const int max_k = std::min(options.max_materials, static_cast<int>(picked.size()));
   for (int k = 1; k <= max_k; ++k) {
     // The last k is taken whatever its share: no preview needed.
@@ -95,11 +96,15 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
       continue;
     Clustering full = cluster(picked, k, options);
     centres = std::move(full.centres);
-    if (full.outliers <= kStopShare) break;
+    if (full.outliers <= kStopShare) {
+      settled = true;
+      break;
+    }
   }
 
   Materials out;
   out.chroma = centres;
+  out.settled = settled;
   out.pixels.assign(centres.size(), 0);
   out.label = cv::Mat::zeros(mask.size(), CV_8U);
   // Row by row, every pixel's chromaticity, then their nearest centres in one pass: loops that

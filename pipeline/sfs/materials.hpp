@@ -13,6 +13,9 @@ struct Materials {
   cv::Mat label;                  // CV_8U per pixel, material index; 0 outside the mask
   std::vector<cv::Vec2f> chroma;  // per material: (b, g) / (b + g + r) of its centre
   std::vector<int> pixels;        // per material: object pixels labelled with it
+  // The stopping rule was met (99.5 % of the samples within the tolerance) before the most
+  // paints allowed: false on most kiosk frames, whose colours no k fits.
+  bool settled = false;
 };
 
 struct MaterialOptions {

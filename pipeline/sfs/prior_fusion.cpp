@@ -11,11 +11,19 @@ namespace {
 // Below kDisagree the shading's depth is not taken at all, from kAgree on wholly (before the
 // light's discount). The smooth scenes' shading and silhouette correlate at 0.63-1.0; the scanned
 // animals' at -0.3-0.86, worse under the kiosk's lamp. Under a measured light that is not the
-// paper's the shading keeps a quarter of its share. Chosen on the benchmark's kiosk (variant 0) and
-// variant 1; see eval/README-eval.md for the figures on the captures held out.
+// paper's the shading keeps a quarter of its share, or three quarters where the paints settled:
+// a kiosk frame whose chromaticities no k fits within the tolerance is cut into the most paints
+// allowed (the lamp's and the ambient's tints, JPEG's colour, pixels mixing two paints), and each
+// piece's albedo, read off its own pixels and borders, carries errors the shading passes on
+// (patches, lettered-dome and two-objects, shading alone 0.032-0.126 against the silhouette's
+// 0.027-0.040, kiosk draws 0-3); the vase's frame settles at 4-5 paints, and its shading alone
+// is 0.05-0.09 on three of those draws against the silhouette's 0.18. Chosen on the benchmark's
+// kiosk (variant 0) and variant 1; see eval/README-eval.md for the figures on the captures held
+// out.
 constexpr double kDisagree = 0.3;
 constexpr double kAgree = 0.8;
 constexpr double kMeasuredLightTrust = 0.25;
+constexpr double kSettledPaintsTrust = 0.75;
 
 double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
   cv::Scalar mean_a, sd_a, mean_b, sd_b;
@@ -28,16 +36,18 @@ double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {
 
 }  // namespace
 
-double shading_share(double agreement, bool measured_light) {
+double shading_share(double agreement, bool measured_light, bool paints_settled) {
   const double share = std::clamp((agreement - kDisagree) / (kAgree - kDisagree), 0.0, 1.0);
-  return measured_light ? kMeasuredLightTrust * share : share;
+  if (!measured_light) return share;
+  return (paints_settled ? kSettledPaintsTrust : kMeasuredLightTrust) * share;
 }
 
 double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inflated,
-                           double scale, bool measured_light) {
+                           double scale, bool measured_light, bool paints_settled) {
   if (cv::countNonZero(mask) == 0) return 1;
   const cv::Mat prior = inflated * scale;
-  const double share = shading_share(correlation(depth, prior, mask), measured_light);
+  const double share =
+      shading_share(correlation(depth, prior, mask), measured_light, paints_settled);
   if (share >= 1) return share;
   cv::Mat parts;
   const int count = cv::connectedComponents(mask, parts, 8, CV_32S);

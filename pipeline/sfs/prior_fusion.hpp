@@ -11,9 +11,10 @@
 namespace shadescan {
 
 // The share of the shading's depth in the fused one, from the correlation of the shading's depth
-// with the inflated silhouette over the mask (`agreement`, -1..1) and whether the light the rim
-// showed departs from the paper's lamp at the camera (`measured_light`). 0..1.
-double shading_share(double agreement, bool measured_light);
+// with the inflated silhouette over the mask (`agreement`, -1..1), whether the light the rim
+// showed departs from the paper's lamp at the camera (`measured_light`), and whether the paints
+// were told apart within their tolerance (`paints_settled`, Materials::settled). 0..1.
+double shading_share(double agreement, bool measured_light, bool paints_settled = false);
 
 // depth: CV_32F, the shading's depth inside mask (CV_8U); inflated: inflation(mask, inside_by) in
 // depth's grid (the caller may have it already); `scale`: depth units per grid px. Replaces depth
@@ -21,6 +22,6 @@ double shading_share(double agreement, bool measured_light);
 // least-squares scale of the inflation to the depth (so that the prior brings its shape, not its
 // height). Returns the share used.
 double fuse_with_inflation(cv::Mat& depth, const cv::Mat& mask, const cv::Mat& inflated,
-                           double scale, bool measured_light);
+                           double scale, bool measured_light, bool paints_settled = false);
 
 }  // namespace shadescan

@@ -40,6 +40,26 @@ TEST(Materials, FindsEveryPaintOfThePatchesScene) {
   EXPECT_EQ(std::accumulate(m.pixels.begin(), m.pixels.end(), 0), cv::countNonZero(scene.mask));
 }
 
+TEST(Materials, SettleWhereSomeKFitsTheTolerance) {
+  // The clean patches: seven paints, within the tolerance. Through the kiosk camera the lettered
+  // dome's colours fit no k (the lamp's tints, JPEG's colour): cut into the most paints allowed,
+  // not settled. The vase's single terracotta still settles, in a few pieces.
+  const Materials clean = segment_materials(synth::patches().image, synth::patches().mask, {});
+  EXPECT_TRUE(clean.settled);
+  EXPECT_EQ(clean.chroma.size(), 7u);
+  for (const char* name : {"lettered-dome", "vase"}) {
+    const synth::Scene kiosk =
+        synth::kiosk_capture(synth::make_scene(name), synth::kiosk_for(name));
+    const Materials m = segment_materials(kiosk.image, kiosk.mask, {});
+    const bool vase = std::string(name) == "vase";
+    EXPECT_EQ(m.settled, vase) << name;
+    if (vase)
+      EXPECT_LT(m.chroma.size(), 8u);
+    else
+      EXPECT_EQ(m.chroma.size(), 8u);
+  }
+}
+
 TEST(Materials, ThePreviewOfEachKChangesNoPaint) {
   // Through the kiosk camera no k leaves 99.5 % of the samples within the tolerance, and every
   // k up to the most is tried; a quarter of the samples rules out the clear failures first. The

@@ -10,6 +10,7 @@
 
 #include "eval/metrics.hpp"
 #include "eval/runner.hpp"
+#include "eval/scanned.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/inflation.hpp"
@@ -160,6 +161,9 @@ TEST(PriorFusion, TheShadingsShareFollowsItsAgreementWithTheSilhouette) {
   EXPECT_DOUBLE_EQ(shading_share(0.3, false), 0.0);
   EXPECT_DOUBLE_EQ(shading_share(-0.4, false), 0.0);
   EXPECT_DOUBLE_EQ(shading_share(0.95, true), 0.25) << "a corrected light is trusted less";
+  EXPECT_DOUBLE_EQ(shading_share(0.95, true, true), 0.75) << "paints that settled, more";
+  EXPECT_DOUBLE_EQ(shading_share(0.55, true, true), 0.375);
+  EXPECT_DOUBLE_EQ(shading_share(0.95, false, true), 1.0);
 }
 
 TEST(PriorFusion, DisagreeingShadingGivesWayToTheSilhouettePerObject) {
@@ -208,6 +212,38 @@ TEST(PriorFusion, ScannedAnimalsThroughTheKioskAreAsGoodAsTheSilhouette) {
     EXPECT_LT(with, silhouette + 0.005) << fused[2 * i].scene;
     EXPECT_LT(with, alone[i].agreement.nrmse - 0.005) << fused[2 * i].scene;
   }
+}
+
+// Issue 9: where the shading is informative the fused depth is better than the silhouette. The
+// vase through the kiosk (draw 0): its rims beside the cast shadow and its cliffs told apart, its
+// single paint settled, the fused depth is 0.091 against inflation's 0.178 (0.162 before both;
+// 0.149 with the quarter share of unsettled paints).
+TEST(PriorFusion, TheVaseThroughTheKioskIsFarBetterThanItsSilhouette) {
+  eval::EvalOptions o;
+  o.scenes = {"vase"};
+  o.modes = {"color-sfs", "inflation"};
+  o.captures = {"kiosk"};
+  const auto rows = eval::run_eval(o);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_LT(rows[0].agreement.nrmse, 0.7 * rows[1].agreement.nrmse)
+      << rows[0].agreement.nrmse << " against " << rows[1].agreement.nrmse;
+}
+
+// A clean render's scanned animal: its rough rim reads a lamp off the axis that is not there,
+// with no ambient share, and its two to four paints settle. That light is no kiosk's: the
+// shading keeps the quarter share (three quarters cost the clean scanned shapes 0.1454 ->
+// 0.1462).
+TEST(PriorFusion, ARimsTiltWithoutAmbientLightEarnsNoTrust) {
+  if (!eval::mesh_directory()) GTEST_SKIP() << "libcgal-demo's meshes are not installed";
+  const synth::Scene scene = eval::make_scanned_scene(*eval::find_scanned("elephant-0"), {});
+  Params p;
+  p.mode = "color-sfs";
+  const ShadingDepth sfs = color_sfs(scene.image, scene.mask, p);
+  ASSERT_TRUE(sfs.materials.settled);
+  ASSERT_GT(sfs.light.samples, 0);
+  ASSERT_GT(degrees_between(sfs.light.direction, {0, 0, 1}), 5.0);
+  ASSERT_LT(sfs.light.ambient, 0.1);
+  EXPECT_LE(sfs.shading_share, 0.25);
 }
 
 TEST(KioskVariant, IsAnotherDrawOfTheSameScene) {
