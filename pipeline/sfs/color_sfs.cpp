@@ -120,10 +120,10 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   // of a vase lit from above the side, a cliff's first 8 px were taken for rims, and the march
   // from their z = 0 cost the vase 0.05 -> 0.12 with its true shading (kiosk draw 1).
   constexpr double kTurnedAway = -0.5;
-  // A border pixel darker than inside may only be mixing the object with a darker backdrop (a
-  // cast shadow beside a vase's foot read 0.57 of the face's S there). Beside a darker backdrop
-  // the law is read one ring further in: from the second ring to the probe's (1.5 and 2.5 px
-  // from the edge) S rises by sqrt(2.5 / 1.5) = 1.29 at a rim, hardly at all across a cliff.
+  // A border pixel darker than inside may only be mixing the object with a darker backdrop (beside
+  // the cast shadow at a vase's foot S read 0.57 where the face reads near 1). Beside a darker
+  // backdrop the law is read one ring further in: from the second ring to the probe's (1.5 and 2.5
+  // px from the edge) S rises by sqrt(2.5 / 1.5) = 1.29 at a rim, hardly at all across a cliff.
   constexpr double kRimRise = 1.5, kMixedRimRise = 1.2;
   // Chromaticity apart: a paint's own pixels scatter by 0.03 (sfs_chroma_tolerance); at 0.08 the
   // two-colour dome's shadowed foot was read as its own paint (0.024 -> 0.039, kiosk draw 0).
@@ -153,7 +153,7 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
     return cv::Vec2d(c[0], c[1]) / std::max(c[0] + c[1] + c[2], 1);
   };
   auto darker_outside = [&](cv::Point p) {
-    if (bgr.type() != CV_8UC3) return false;
+    if (bgr.type() != CV_8UC3 || bgr.size() != mask.size()) return false;
     bool darker = false;
     const cv::Vec3b own = bgr.at<cv::Vec3b>(p);
     const int v = std::max({own[0], own[1], own[2]});

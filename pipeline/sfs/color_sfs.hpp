@@ -39,9 +39,9 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 // that part is taken off and the rest divided by l_z before the test, read at the darkest border
 // pixel around; an outline turned away from the lamp and still dark 3 px in lies in the
 // attached shadow and is a rim too.
-// bgr: the picture the shading was read from (CV_8UC3, the mask's size), if given: a border pixel
-// beside a darker pixel of another colour (the backdrop in a cast shadow) may be mixing the two,
-// and is judged from the ring 2 px in instead (a rim still rises from there by 1.2 times).
+// bgr: the picture the shading was read from (CV_8UC3, the mask's size; ignored else): a border
+// pixel beside a darker pixel of another colour (the backdrop in a cast shadow) may be mixing the
+// two, and is judged from the ring 2 px in instead (a rim still rises from there by 1.2 times).
 // Each border pixel's decision is then the majority of its own and its 3 neighbours' either side
 // along the outline.
 cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shading,
