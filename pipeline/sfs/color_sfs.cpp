@@ -148,20 +148,16 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   // A 4-neighbour outside darker than the pixel (in V, as S was read) and of another colour:
   // the backdrop, not the object's own edge that the mask left out (a clean rim's last, darkest
   // pixels, read as mixed, cost the clean vase 0.049 -> 0.176).
-  auto chroma = [&](cv::Point q) {
-    const cv::Vec3b c = bgr.at<cv::Vec3b>(q);
-    return cv::Vec2d(c[0], c[1]) / std::max(c[0] + c[1] + c[2], 1);
-  };
   auto darker_outside = [&](cv::Point p) {
     if (bgr.type() != CV_8UC3 || bgr.size() != mask.size()) return false;
     bool darker = false;
     const cv::Vec3b own = bgr.at<cv::Vec3b>(p);
-    const int v = std::max({own[0], own[1], own[2]});
-    const cv::Vec2d own_chroma = chroma(p);
+    const double v = hsv_value(own);
+    const cv::Vec2f own_chroma = chromaticity(own);
     outside(p, [&](cv::Point q) {
       const cv::Vec3b c = bgr.at<cv::Vec3b>(q);
-      darker = darker || (std::max({c[0], c[1], c[2]}) < v &&
-                          cv::norm(chroma(q) - own_chroma) > kOtherColour);
+      darker =
+          darker || (hsv_value(c) < v && cv::norm(chromaticity(c) - own_chroma) > kOtherColour);
     });
     return darker;
   };

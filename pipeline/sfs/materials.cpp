@@ -16,12 +16,6 @@ namespace {
 // Below this V (of 255) an 8-bit colour has too few levels for its chromaticity to be a paint.
 constexpr int kDarkValue = 40;
 
-cv::Vec2f chromaticity(const cv::Vec3b& c) {
-  // +1 per channel keeps black defined (it maps to grey) without moving real colours much.
-  const float sum = static_cast<float>(c[0]) + c[1] + c[2] + 3.0f;
-  return {(c[0] + 1.0f) / sum, (c[1] + 1.0f) / sum};
-}
-
 std::vector<cv::Vec2f> sample_chroma(const cv::Mat& bgr, const cv::Mat& mask, int samples) {
   std::vector<cv::Vec2f> out;
   for (const cv::Point& q : object_sample_grid(mask, samples)) {

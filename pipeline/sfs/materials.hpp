@@ -28,6 +28,13 @@ struct MaterialOptions {
   bool preview = true;
 };
 
+// (b, g) / (b + g + r) of a pixel, +1 per channel: black stays defined (it maps to grey) and real
+// colours hardly move.
+inline cv::Vec2f chromaticity(const cv::Vec3b& c) {
+  const float sum = static_cast<float>(c[0]) + c[1] + c[2] + 3.0f;
+  return {(c[0] + 1.0f) / sum, (c[1] + 1.0f) / sum};
+}
+
 // k-means on the chromaticity of sampled object pixels bright enough for their chromaticity to
 // mean something, with k grown from 1 until 99.5 % of the samples lie within `tolerance` of their
 // centre (or k = max_materials): the number of paints is not known in advance. Every object
