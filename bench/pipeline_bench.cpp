@@ -278,6 +278,17 @@ void BM_ReconstructKiosk(benchmark::State& state) {
   state.SetLabel(p.mode);
 }
 
+// The same frame worked on at its own size (work_pixels = 0): what the work frame saves at 1080p
+// (pipeline/work_frame.hpp; at 640x480 the two are the same run).
+void BM_ReconstructKioskFullSize(benchmark::State& state) {
+  const cv::Mat& image = kiosk_scene(static_cast<int>(state.range(0))).image;
+  Params p;
+  p.mode = "color-sfs";
+  p.work_pixels = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(build_model(reconstruct(image, p)));
+  state.SetLabel(p.mode);
+}
+
 // The paints alone on that frame, at half its resolution (a pixel of each 2 x 2, as the solve's
 // grid takes it).
 void BM_SfsMaterialsKiosk(benchmark::State& state) {
@@ -326,6 +337,11 @@ BENCHMARK(BM_Reconstruct)
     ->ComputeStatistics("min", least);
 BENCHMARK(BM_SfsMaterialsKiosk) SIZES;
 BENCHMARK(BM_ReconstructKiosk) SIZES;
+BENCHMARK(BM_ReconstructKioskFullSize)
+    ->Arg(1080)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", least);
 
 }  // namespace
 

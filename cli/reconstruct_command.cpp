@@ -84,6 +84,8 @@ nlohmann::json summary(const Reconstruction& r, const Model& model, const Params
   j["params_hash"] = params_hash(params);
   j["width"] = r.image_size.width;
   j["height"] = r.image_size.height;
+  // What the outline was found on and the grids count: the frame reduced this many times.
+  j["work_factor"] = r.work_factor;
   j["objects"] = r.outline.components.size();
   j["object_list"] = nlohmann::json::array();
   for (const ObjectSummary& o : summarise_objects(r.outline))

@@ -3,7 +3,7 @@
 # names the lists of stages and each mode's outline.
 # CGAL stays inside paper/mesh_cgal.cpp.
 shadescan_library(shadescan_pipeline
-  HEADERS params.hpp modes.hpp reconstruct.hpp pixel_values.hpp object_samples.hpp seeded_rng.hpp
+  HEADERS params.hpp modes.hpp reconstruct.hpp work_frame.hpp pixel_values.hpp object_samples.hpp seeded_rng.hpp
           paper/outline.hpp paper/vertices.hpp paper/mesh.hpp paper/intensity.hpp
           paper/flat_regions.hpp paper/mesh_boundary.hpp paper/cutting.hpp paper/median_smooth.hpp
           kmeans.hpp sfs/materials.hpp sfs/albedo.hpp sfs/eikonal.hpp sfs/color_sfs.hpp sfs/tsai_shah.hpp sfs/light_estimate.hpp sfs/inflation.hpp sfs/prior_fusion.hpp sfs/soft_silhouette.hpp
@@ -11,7 +11,7 @@ shadescan_library(shadescan_pipeline
           backdrop/half_coverage.hpp backdrop/colour_test.hpp backdrop/rim_bands.hpp
           backdrop/neutral_objects.hpp backdrop/sharp_step.hpp backdrop/shaded_parts.hpp
           backdrop/box_mean.hpp
-  SOURCES params.cpp modes.cpp reconstruct.cpp pixel_values.cpp object_samples.cpp
+  SOURCES params.cpp modes.cpp reconstruct.cpp work_frame.cpp pixel_values.cpp object_samples.cpp
           paper/outline.cpp paper/vertices.cpp paper/mesh_cgal.cpp paper/intensity.cpp
           paper/flat_regions.cpp paper/mesh_boundary.cpp paper/cutting.cpp paper/median_smooth.cpp
           kmeans.cpp sfs/materials.cpp sfs/albedo.cpp sfs/eikonal.cpp sfs/color_sfs.cpp sfs/tsai_shah.cpp sfs/light_estimate.cpp sfs/inflation.cpp sfs/prior_fusion.cpp sfs/soft_silhouette.cpp

@@ -74,7 +74,8 @@ void tsai_shah_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r
 }
 
 void color_sfs_stage(const cv::Mat& bgr, const Params& params, Reconstruction& r) {
-  const ShadingDepth sfs = color_sfs(bgr, pixels_read(r.outline), params, r.backdrop_light);
+  const ShadingDepth sfs = color_sfs(bgr, pixels_read(r.outline), params, r.backdrop_light,
+                                     r.work_factor, r.outline.mask);
   if (sfs.light.samples > 0) {
     r.light = sfs.light.direction;
     r.ambient = sfs.light.ambient;
@@ -106,6 +107,8 @@ void inflation_stage(const cv::Mat&, const Params&, Reconstruction& r) {
   const cv::Mat z = inflation(pixels_read(r.outline), inside_by);
   for (std::size_t i = 0; i < r.pixels.size(); ++i) r.depth[i] = z.at<float>(r.pixels[i]);
 }
+
+constexpr std::int64_t kBackdropWorkPixels = 640 * 480;
 
 constexpr Stage kIntensity{"intensity", intensity_stage};
 constexpr Stage kInflation{"inflation", inflation_stage};
@@ -147,12 +150,14 @@ const std::vector<Mode>& modes() {
        "silhouette (depth in px), fused with the inflated silhouette (sfs_prior)",
        IntensityKind::value,
        "backdrop",
-       {kIntensity, kColorSfs}},
+       {kIntensity, kColorSfs},
+       kBackdropWorkPixels},
       {"inflation",
        "the silhouette inflated to a round body, z = sqrt(d (2R - d)) (Teddy); no shading",
        IntensityKind::value,
        "backdrop",
-       {kIntensity, kInflation}},
+       {kIntensity, kInflation},
+       kBackdropWorkPixels},
   };
   return all;
 }
@@ -170,6 +175,7 @@ Params resolve_params(const Params& params) {
     p.intensity = mode.intensity == IntensityKind::value ? "value" : "gray";
   if (p.outline == "auto") p.outline = mode.outline;
   if (p.max_objects == Params::auto_objects) p.max_objects = p.outline == "backdrop" ? 0 : 1;
+  if (p.work_pixels == Params::auto_work_pixels) p.work_pixels = mode.work_pixels;
   return p;
 }
 

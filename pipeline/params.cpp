@@ -195,6 +195,19 @@ const std::vector<Field>& fields() {
          &Params::solid);
     real("base_depth", "solid: the flat back's distance below the lowest vertex, depth units",
          &Params::base_depth, 1e-3, 1e6);
+    f.push_back({{"work_pixels",
+                  "a frame above this many pixels is reduced by a whole factor for the backdrop "
+                  "outline (its edge then placed on the frame's pixels), and grid_step and "
+                  "sfs_downsample count the reduced frame's pixels: a number, 0 = never, or auto "
+                  "(307200, 640x480, for color-sfs and inflation; 0 for the others)"},
+                 [](Params& p, std::string_view v) {
+                   p.work_pixels = v == "auto" ? Params::auto_work_pixels
+                                               : parse_integer("work_pixels", v, 0, 1'000'000'000);
+                 },
+                 [](const Params& p) {
+                   return p.work_pixels == Params::auto_work_pixels ? std::string("auto")
+                                                                    : std::to_string(p.work_pixels);
+                 }});
     f.push_back({{"max_pixels", "largest input accepted, width x height"},
                  [](Params& p, std::string_view v) {
                    p.max_pixels = parse_integer("max_pixels", v, 1, 1'000'000'000);

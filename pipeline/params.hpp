@@ -71,6 +71,14 @@ struct Params {
   bool solid = false;
   double base_depth = 5;
 
+  // A frame of more pixels than this is reduced by the least whole factor f that brings it
+  // within (pipeline/work_frame.hpp): the backdrop outline is found on the reduced frame and its
+  // edge placed on the frame's pixels, and grid_step and sfs_downsample count the reduced frame's
+  // pixels (f times the frame's); every other length stays in the frame's pixels, and so does the
+  // model. 0 = never reduced, auto_work_pixels = the mode's own (modes.hpp).
+  static constexpr std::int64_t auto_work_pixels = -1;
+  std::int64_t work_pixels = auto_work_pixels;
+
   // Input bounds, checked from the image header before any decoding.
   std::int64_t max_pixels = 50'000'000;
 };

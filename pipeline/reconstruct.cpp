@@ -8,6 +8,7 @@
 #include "pipeline/backdrop/backdrop_outline.hpp"
 #include "pipeline/modes.hpp"
 #include "pipeline/paper/vertices.hpp"
+#include "pipeline/work_frame.hpp"
 
 namespace shadescan {
 namespace {
@@ -72,14 +73,18 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
   Reconstruction r;
   r.image_size = bgr.size();
   StageClock clock(r.timings);
+  const int f = work_factor(bgr.size(), effective.work_pixels);
+  r.work_factor = f;
 
   if (!mask.empty()) {
     r.outline = outline_from_mask(mask, effective);
-  } else if (effective.outline == "backdrop" && bgr.cols >= 16 && bgr.rows >= 16) {
-    const BackdropModel backdrop = background.empty()
-                                       ? backdrop_from_border(bgr)
-                                       : backdrop_from_reference(as_bgr8(background), bgr);
-    r.outline = backdrop_outline(bgr, backdrop, effective);
+  } else if (effective.outline == "backdrop" && bgr.cols / f >= 16 && bgr.rows / f >= 16) {
+    // Found on the work frame, its edge then placed on the frame's pixels.
+    const cv::Mat work = reduce_frame(bgr, f);
+    const BackdropModel backdrop =
+        background.empty() ? backdrop_from_border(work)
+                           : backdrop_from_reference(reduce_frame(as_bgr8(background), f), work);
+    r.outline = outline_on_frame(backdrop_outline(work, backdrop, effective), bgr, f, effective);
     r.backdrop_light = backdrop.brightness;
   } else {
     r.outline = find_outline(bgr, effective);
@@ -97,7 +102,9 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
     }
     throw Error(ErrorKind::no_object, "no object found: the image has no closed outline");
   }
-  const VertexSet vertices = generate_vertices(r.outline, effective);
+  // The stages' grids count work pixels: their cost is the work frame's, not the frame's.
+  const Params grids = on_work_grid(effective, f);
+  const VertexSet vertices = generate_vertices(r.outline, grids);
   clock.lap("vertices");
   r.mesh = triangulate(vertices);
   clock.lap("mesh");
@@ -111,7 +118,7 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
   }
 
   for (const Stage& stage : mode.stages) {
-    stage.run(bgr, effective, r);
+    stage.run(bgr, grids, r);
     clock.lap(stage.name);
   }
   return r;

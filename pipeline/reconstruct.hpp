@@ -31,12 +31,16 @@ struct Reconstruction {
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;
   // The backdrop outline's model of the light falling on the scene: the backdrop's brightness at
-  // every pixel (CV_32F, grey levels; fall-off and vignetting), empty with any other outline.
+  // every pixel (CV_32F, grey levels; fall-off and vignetting), empty with any other outline. At
+  // the work frame's resolution where work_pixels reduced the frame (pipeline/work_frame.hpp).
   cv::Mat backdrop_light;
   // The lamp's direction as the shading shows it (x right, y down, z towards the camera; unit),
   // and the share of ambient light; set by the modes that estimate them (color-sfs).
   std::optional<cv::Vec3d> light;
   double ambient = 0;
+  // work_pixels' factor f (1: none; pipeline/work_frame.hpp): the backdrop outline was found on
+  // the frame reduced f times, and the mesh's and the solve's grids are f times coarser.
+  int work_factor = 1;
 };
 
 // Runs contour (or the given mask), vertices, mesh, then the stages of params.mode.

@@ -347,12 +347,49 @@ cv::Mat subsample(const cv::Mat& image, int f) {
   return out;
 }
 
+// Every f-th pixel as subsample takes it, but each the mean of the m x m pixels about it that lie
+// on its own side of the outline (`edge`): the pixel of a work frame reduced m times
+// (work_frame.hpp), its noise m times lower, without the backdrop a work pixel on the edge mixes
+// in (which reads a rim as lit: the clean two-objects at 1920x1080, 0.075 with the middle pixel
+// alone, 0.206 with a plain mean, 0.048 so).
+cv::Mat subsample_means(const cv::Mat& bgr, int f, int m, const cv::Mat& edge) {
+  CV_Assert(bgr.type() == CV_8UC3 && edge.type() == CV_8U && edge.size() == bgr.size());
+  const cv::Size small((bgr.cols + f - 1) / f, (bgr.rows + f - 1) / f);
+  cv::Mat out(small, CV_8UC3);
+  const int before = (m - 1) / 2;
+  for (int y = 0; y < small.height; ++y) {
+    const int cy = std::min(y * f + f / 2, bgr.rows - 1);
+    const int y0 = std::max(0, cy - before), y1 = std::min(bgr.rows, cy - before + m);
+    auto* dst = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < small.width; ++x) {
+      const int cx = std::min(x * f + f / 2, bgr.cols - 1);
+      const int x0 = std::max(0, cx - before), x1 = std::min(bgr.cols, cx - before + m);
+      const bool inside = edge.at<unsigned char>(cy, cx) != 0;
+      int sum[3] = {0, 0, 0};
+      int n = 0;  // at least the middle pixel itself
+      for (int yy = y0; yy < y1; ++yy) {
+        const auto* src = bgr.ptr<cv::Vec3b>(yy);
+        const auto* side = edge.ptr<unsigned char>(yy);
+        for (int xx = x0; xx < x1; ++xx) {
+          if ((side[xx] != 0) != inside) continue;
+          for (int c = 0; c < 3; ++c) sum[c] += src[xx][c];
+          ++n;
+        }
+      }
+      for (int c = 0; c < 3; ++c) dst[x][c] = static_cast<unsigned char>((sum[c] + n / 2) / n);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const Params& params,
-                       const cv::Mat& light_field) {
+                       const cv::Mat& light_field, int pixel_mean, const cv::Mat& edge) {
   const int f = params.sfs_downsample;
-  const cv::Mat bgr = f > 1 ? subsample(full_bgr, f) : full_bgr;
+  const cv::Mat bgr = pixel_mean > 1 ? subsample_means(full_bgr, f, pixel_mean, edge)
+                      : f > 1        ? subsample(full_bgr, f)
+                                     : full_bgr;
   const cv::Mat mask = f > 1 ? subsample(full_mask, f) : full_mask;
   const bool estimate = params.sfs_light == "estimate";
   ShadingDepth out;
@@ -366,7 +403,13 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   if (estimate && !light_field.empty()) {
     // The backdrop's brightness is the light's fall-off and the lens's vignetting: divided out,
     // a paint reads the same at the frame's corner as at its centre.
-    const cv::Mat field = f > 1 ? subsample(light_field, f) : light_field;
+    cv::Mat field;
+    if (light_field.size() == full_bgr.size()) {
+      field = f > 1 ? subsample(light_field, f) : light_field;
+    } else {
+      // Measured on a reduced work frame (work_frame.hpp): a smooth surface, read at the grid's.
+      cv::resize(light_field, field, bgr.size(), 0, 0, cv::INTER_LINEAR);
+    }
     const double typical = cv::mean(field, mask)[0];
     // The fit is a quadratic: far from the border it may dip towards 0, where no backdrop was.
     if (typical > 1) value = value / (cv::max(field, 0.2 * typical) / typical);

@@ -54,11 +54,20 @@ cv::Mat distance_inside(const cv::Mat& mask);
 // A paint too dark for 8-bit shading (albedo < 0.08), and any pixel below 20 of 255 more than
 // 3 px inside the silhouette, takes the shading of its surroundings.
 // The whole solve on bgr (CV_8UC3) inside mask, on every params.sfs_downsample-th pixel (the
-// middle one of each cell, not an average: averaging would mix a rim with the backdrop).
+// middle one of each cell, not an average of the cell: averaging would mix a rim with the
+// backdrop).
 // light_field: the backdrop's brightness at every pixel (Reconstruction::backdrop_light), by
-// which V is divided before anything else; empty: the light is taken as even.
+// which V is divided before anything else, of bgr's size or of a work frame's covering it;
+// empty: the light is taken as even.
+// pixel_mean, edge: on a frame whose outline was found reduced pixel_mean times (work_frame.hpp),
+// each grid pixel is the mean of the pixel_mean x pixel_mean pixels about the middle one that lie
+// on its side of the outline, `edge` (CV_8U, bgr's size, non-zero = object), as the work frame's
+// pixel is but for the backdrop it mixes in: sensor noise pixel_mean times lower (the 31 scenes
+// of kiosk draw 0 at 1920x1080, mean NRMSE 0.157 from the middle pixel alone, 0.155 so). 1: the
+// middle pixel alone, edge unused.
 ShadingDepth color_sfs(const cv::Mat& bgr, const cv::Mat& mask, const Params& params,
-                       const cv::Mat& light_field = {});
+                       const cv::Mat& light_field = {}, int pixel_mean = 1,
+                       const cv::Mat& edge = {});
 
 // Bilinear sample of a grid depth map at pixel p of the full-resolution image.
 double sample_depth(const cv::Mat& depth, cv::Point p, int downsample);

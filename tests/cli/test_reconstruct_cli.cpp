@@ -109,6 +109,24 @@ TEST_F(ReconstructCli, ModeAndSetChangeTheResult) {
   EXPECT_LT(jb["vertices"].get<int>() * 3, ja["vertices"].get<int>());
 }
 
+// work_pixels below the frame's: the outline is found on the frame reduced twice, the grid
+// counts its pixels (a quarter of the vertices inside), the model stays in the frame's pixels.
+TEST_F(ReconstructCli, WorkPixelsReduceTheFrameTheOutlineIsFoundOn) {
+  const auto a = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "a.om").string(),
+                                "--mode", "color-sfs", "--json"});
+  const auto b = run_shadescan({"reconstruct", image_.string(), "-o", (dir_ / "b.om").string(),
+                                "--mode", "color-sfs", "--set", "work_pixels=76800", "--json"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["work_factor"], 1);
+  EXPECT_EQ(jb["work_factor"], 2);
+  EXPECT_EQ(jb["width"], 640);
+  EXPECT_LT(jb["vertices"].get<int>() * 2, ja["vertices"].get<int>());
+  const auto box = [](const nlohmann::json& j) { return j["object_list"][0]["bbox"]; };
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(box(jb)[i].get<int>(), box(ja)[i].get<int>(), 2) << i;
+}
+
 TEST_F(ReconstructCli, MaskReplacesTheContour) {
   cv::Mat mask = cv::Mat::zeros(480, 640, CV_8U);
   mask(cv::Rect(200, 150, 100, 100)).setTo(255);

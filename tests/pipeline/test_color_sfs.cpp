@@ -68,6 +68,43 @@ TEST(ColorSfs, ABlackBandTakesTheShapeAroundIt) {
   EXPECT_GT(plain.depth.at<float>(120, 120), 80.0f);  // the first step off the rim is short
 }
 
+// On a frame whose outline was found reduced 3 times, the solve's grid pixel is the mean of the
+// 3 x 3 pixels about it on its own side of the outline: the noise a third, the rim as dark.
+TEST(ColorSfs, AWorkFramesGridPixelIsAMeanOnItsSideOfTheOutline) {
+  cv::Mat mask;
+  const cv::Mat clean = banded_hemisphere(361, 150, false, mask);
+  cv::Mat noise(clean.size(), CV_16SC3), noisy;
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 6);
+  clean.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(noisy, CV_8UC3);
+  Params p;
+  p.sfs_downsample = 6;
+  const cv::Mat truth = color_sfs(clean, mask, p).shading;
+  cv::Mat grid_mask(truth.size(), CV_8U);  // the grid's object pixels: each cell's middle one
+  for (int y = 0; y < grid_mask.rows; ++y)
+    for (int x = 0; x < grid_mask.cols; ++x)
+      grid_mask.at<unsigned char>(y, x) = mask.at<unsigned char>(y * 6 + 3, x * 6 + 3);
+  cv::Mat inner, rim;
+  cv::erode(grid_mask, inner, cv::Mat());
+  rim = grid_mask & ~inner;
+  const auto spread = [&](const cv::Mat& s) {  // RMS of the shading's error inside
+    cv::Mat d = s - truth;
+    return std::sqrt(cv::mean(d.mul(d), inner)[0]);
+  };
+  const cv::Mat one = color_sfs(noisy, mask, p).shading;
+  const cv::Mat three = color_sfs(noisy, mask, p, {}, 3, mask).shading;
+  const cv::Mat plain = color_sfs(noisy, mask, p, {}, 3, cv::Mat(mask.size(), CV_8U, 255)).shading;
+  // Measured: 0.026 from the middle pixel alone, 0.008 from the means.
+  EXPECT_LT(spread(three), 0.5 * spread(one)) << spread(three) << " " << spread(one);
+  // The rim as dark as without noise (measured: 0.389; the means 0.397); a mean over the backdrop
+  // as well lights it (0.452).
+  const double rim_truth = cv::mean(truth, rim)[0], rim_three = cv::mean(three, rim)[0];
+  EXPECT_NEAR(rim_three, rim_truth, 0.02);
+  EXPECT_GT(cv::mean(plain, rim)[0], rim_three + 0.03);
+}
+
 TEST(ColorSfs, AnObjectBlackAllOverComesOutFlat) {
   cv::Mat bgr(120, 160, CV_8UC3, cv::Scalar::all(255));
   cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8U);
