@@ -13,6 +13,8 @@
 namespace shadescan {
 namespace {
 
+constexpr std::int64_t kLeastWorkPixels = 160 * 120;
+
 [[noreturn]] void bad_value(std::string_view key, std::string_view value, std::string_view want) {
   throw Error(ErrorKind::usage, "parameter '" + std::string(key) + "': '" + std::string(value) +
                                     "' is not " + std::string(want));
@@ -195,19 +197,28 @@ const std::vector<Field>& fields() {
          &Params::solid);
     real("base_depth", "solid: the flat back's distance below the lowest vertex, depth units",
          &Params::base_depth, 1e-3, 1e6);
-    f.push_back({{"work_pixels",
-                  "a frame above this many pixels is reduced by a whole factor for the backdrop "
-                  "outline (its edge then placed on the frame's pixels), and grid_step and "
-                  "sfs_downsample count the reduced frame's pixels: a number, 0 = never, or auto "
-                  "(307200, 640x480, for color-sfs and inflation; 0 for the others)"},
-                 [](Params& p, std::string_view v) {
-                   p.work_pixels = v == "auto" ? Params::auto_work_pixels
-                                               : parse_integer("work_pixels", v, 0, 1'000'000'000);
-                 },
-                 [](const Params& p) {
-                   return p.work_pixels == Params::auto_work_pixels ? std::string("auto")
-                                                                    : std::to_string(p.work_pixels);
-                 }});
+    f.push_back(
+        {{"work_pixels",
+          "a frame above this many pixels is reduced by a whole factor for the backdrop "
+          "outline (its edge then placed on the frame's pixels), and grid_step and "
+          "sfs_downsample count the reduced frame's pixels: a number (at least 19200, 160x120), "
+          "0 = never, or auto (307200, 640x480, for color-sfs and inflation; 0 for the "
+          "others)"},
+         [](Params& p, std::string_view v) {
+           if (v == "auto") {
+             p.work_pixels = Params::auto_work_pixels;
+             return;
+           }
+           const auto n = parse_integer("work_pixels", v, 0, 1'000'000'000);
+           // Below 160x120 no outline is worth the name.
+           if (n > 0 && n < kLeastWorkPixels)
+             bad_value("work_pixels", v, "0, auto or at least 19200 (160x120)");
+           p.work_pixels = n;
+         },
+         [](const Params& p) {
+           return p.work_pixels == Params::auto_work_pixels ? std::string("auto")
+                                                            : std::to_string(p.work_pixels);
+         }});
     f.push_back({{"max_pixels", "largest input accepted, width x height"},
                  [](Params& p, std::string_view v) {
                    p.max_pixels = parse_integer("max_pixels", v, 1, 1'000'000'000);

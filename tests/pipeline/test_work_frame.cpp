@@ -81,6 +81,9 @@ TEST(WorkFrame, TheModesDecideByDefault) {
   set_param(p, "work_pixels", "auto");
   EXPECT_EQ(p.work_pixels, Params::auto_work_pixels);
   EXPECT_THROW(set_param(p, "work_pixels", "-5"), Error);
+  EXPECT_THROW(set_param(p, "work_pixels", "1000"), Error);  // below 160x120
+  set_param(p, "work_pixels", "19200");
+  EXPECT_EQ(p.work_pixels, 19200);
 }
 
 // The lettered dome as a 1080p kiosk camera sees it: one render serves the tests below.
