@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "base/error.hpp"
+#include "base/frame_memory.hpp"
 #include "base/text.hpp"
 #include "commands.hpp"
 #include "eval/chart.hpp"
@@ -109,6 +110,10 @@ void run(const EvalArgs& args) {
     };
   }
 
+  // The ms column is the pipeline's, as the daemon runs it: without this every frame of a new
+  // size paid its buffers' page faults again (the clean synthetic scenes at 1920x1080 read 40-77
+  // ms a frame, against 17 ms without the faults).
+  keep_frame_memory();
   const auto rows = eval::run_eval(options);
   const std::string table = eval::markdown_table(rows);
   eval::write_text_file(out / "eval.md", table);
