@@ -1,6 +1,7 @@
 // The color-sfs stages on hand-made inputs: shading on awkward colours, rim seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -85,7 +86,8 @@ TEST(ColorSfs, AWorkFramesGridPixelIsAMeanOnItsSideOfTheOutline) {
   cv::Mat grid_mask(truth.size(), CV_8U);  // the grid's object pixels: each cell's middle one
   for (int y = 0; y < grid_mask.rows; ++y)
     for (int x = 0; x < grid_mask.cols; ++x)
-      grid_mask.at<unsigned char>(y, x) = mask.at<unsigned char>(y * 6 + 3, x * 6 + 3);
+      grid_mask.at<unsigned char>(y, x) = mask.at<unsigned char>(
+          std::min(y * 6 + 3, mask.rows - 1), std::min(x * 6 + 3, mask.cols - 1));
   cv::Mat inner, rim;
   cv::erode(grid_mask, inner, cv::Mat());
   rim = grid_mask & ~inner;
