@@ -21,6 +21,7 @@
 #include "pipeline/pixel_values.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/sfs/albedo.hpp"
+#include "pipeline/sfs/cast_shadow.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/eikonal.hpp"
 #include "pipeline/sfs/materials.hpp"
@@ -301,6 +302,24 @@ void BM_SfsMaterialsKiosk(benchmark::State& state) {
   state.counters["materials"] = static_cast<double>(found);
 }
 
+// The cast shadow's reading on that frame, on the solve's grid (a pixel of each 2 x 2 at 640x480;
+// at 1920x1080 of each 6 x 6, the work frame's 2 x 2).
+void BM_CastShadowKiosk(benchmark::State& state) {
+  const int height = static_cast<int>(state.range(0));
+  const synth::Scene& kiosk = kiosk_scene(height);
+  Params p;
+  p.mode = "color-sfs";
+  const Reconstruction r = reconstruct(kiosk.image, p);
+  const double f = height == 480 ? 0.5 : 1.0 / 6;
+  cv::Mat grid, mask, field;
+  cv::resize(kiosk.image, grid, {}, f, f, cv::INTER_NEAREST);
+  cv::resize(r.outline.mask, mask, grid.size(), 0, 0, cv::INTER_NEAREST);
+  cv::resize(r.backdrop_light, field, grid.size(), 0, 0, cv::INTER_LINEAR);
+  int pixels = 0;
+  for (auto _ : state) pixels = read_cast_shadow(grid, mask, field).pixels;
+  state.counters["shadow_px"] = pixels;
+}
+
 // The least time of the repetitions is the cost of the code itself; the mean also holds whatever
 // else the machine was doing (a build on the other core, a CI neighbour).
 double least(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
@@ -336,6 +355,7 @@ BENCHMARK(BM_Reconstruct)
     ->Repetitions(5)
     ->ComputeStatistics("min", least);
 BENCHMARK(BM_SfsMaterialsKiosk) SIZES;
+BENCHMARK(BM_CastShadowKiosk) SIZES;
 BENCHMARK(BM_ReconstructKiosk) SIZES;
 BENCHMARK(BM_ReconstructKioskFullSize)
     ->Arg(1080)

@@ -59,7 +59,8 @@ struct Params {
   double sfs_smooth = 0;               // color-sfs: Gaussian sigma (px) on S against noise; 0 = off
   double sfs_rim_shading = 0.5;        // color-sfs: silhouette pixels darker than this may be rims
   // color-sfs: "estimate" measures the light from the frame (the backdrop's fall-off, the lamp's
-  // direction and the ambient share from the rim); "camera" takes the paper's lamp at the camera.
+  // direction and the ambient share from the rim, or from the shadow the object casts on the
+  // backdrop); "camera" takes the paper's lamp at the camera.
   std::string sfs_light = "estimate";
   // color-sfs: "inflation" fuses the shading's depth with the inflated silhouette, as far as the
   // two disagree (sfs/prior_fusion.hpp); "none" keeps the shading's depth alone.

@@ -400,10 +400,10 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   options.seed = params.kmeans_seed;
   out.materials = segment_materials(bgr, mask, options);
   cv::Mat value = value_image(bgr);
+  cv::Mat field;
   if (estimate && !light_field.empty()) {
     // The backdrop's brightness is the light's fall-off and the lens's vignetting: divided out,
     // a paint reads the same at the frame's corner as at its centre.
-    cv::Mat field;
     if (light_field.size() == full_bgr.size()) {
       field = f > 1 ? subsample(light_field, f) : light_field;
     } else {
@@ -428,7 +428,10 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   // them (a clean render's rough rims read a tilt that is not there, with no ambient share).
   bool solved_by_light = false;
   if (estimate) {
-    out.light = estimate_light(out.shading, mask, inside_by, soft);
+    // The backdrop beside the object shows the lamp too, in the shadow it throws: what an
+    // outline with no rim (a plate's, a box's) cannot say.
+    out.light =
+        estimate_light(out.shading, mask, inside_by, soft, read_cast_shadow(bgr, mask, field));
     if (out.light.samples > 0 && out.light.residual <= kLeastFit) {
       solved_by_light = out.light.ambient >= kLeastAmbient;
       take_off_ambient(out.shading, mask, out.light, params.sfs_min_shading);

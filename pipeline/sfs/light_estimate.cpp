@@ -94,6 +94,7 @@ Fit search_all(const std::vector<RimSample>& samples) {
 struct CliffSample {
   double nx = 0, ny = 0;  // the outline's outward normal
   double s = 0;           // S 2 px inside
+  double face = 0;        // S kFaceProbe px inside (s where the object is thinner)
 };
 
 constexpr double kLeastSwing = 0.05;  // of S; the dome swings by 0.13-0.21
@@ -154,10 +155,89 @@ LightEstimate cliff_lamp(const std::vector<CliffSample>& outline) {
   return out;
 }
 
+// The cast shadow (cast_shadow.hpp) gives what the outline alone cannot: the lamp's azimuth phi,
+// and a second equation for the ambient share, r = a / (a + (1 - a) cos t). Round the outline at
+// phi the cliff's law reads
+//   S = A + C cos(theta - phi),  A = a + (1 - a) cos sigma cos t,  C = (1 - a) sin sigma sin t.
+// A face facing the camera all round (sigma = 0: a plate, a box's lid, a coin) swings by less
+// than kLeastSwing; there the face's level F = a + (1 - a) cos t, which with r gives
+//   cos t = F (1 - r) / (1 - F r),  a = r F
+// (the face's S over the lit backdrop's, both facing the camera). F is read kFaceProbe px in:
+// the face's first pixels mix with the shadow beside it, and the plate of kiosk draw 0 read from
+// 2 px in came out 27 deg off the axis against the lamp's 24, from 5 px in 24. An outline that
+// swings more meets the backdrop at a slant: with a tied to t by r, the smallest tilt that
+// explains A and C is the lamp's, as cliff_lamp takes it; none within a kiosk's reach leaves it
+// to cliff_lamp.
+LightEstimate shadow_cliff_lamp(const std::vector<CliffSample>& outline, const CastShadow& shadow) {
+  if (outline.size() < 100) return {};
+  const double cx = std::cos(shadow.azimuth), cy = std::sin(shadow.azimuth);
+  cv::Matx22d ata = cv::Matx22d::zeros();
+  cv::Vec2d atb(0, 0);
+  for (const CliffSample& c : outline) {
+    const cv::Vec2d row(1, c.nx * cx + c.ny * cy);
+    ata += row * row.t();
+    atb += row * c.s;
+  }
+  cv::Vec2d fit;
+  if (!cv::solve(ata, atb, fit, cv::DECOMP_CHOLESKY)) return cliff_lamp(outline);
+  double sq = 0;
+  for (const CliffSample& c : outline) {
+    const double e = c.s - (fit[0] + fit[1] * (c.nx * cx + c.ny * cy));
+    sq += e * e;
+  }
+  const double A = fit[0], C = fit[1], r = shadow.ratio;
+  if (A <= 0 || A >= 1 || r <= 0 || r >= 1) return cliff_lamp(outline);
+  auto ambient_at = [r](double c) { return r * c / (1 - r + r * c); };
+  double tilt = -1;
+  if (C < kLeastSwing) {
+    std::vector<double> face;
+    for (const CliffSample& c : outline) face.push_back(c.face);
+    const double F = median_in_place(face);
+    tilt = std::acos(std::clamp(F * (1 - r) / (1 - F * r), 0.0, 1.0));
+  } else {
+    // (cos sigma)^2 + (sin sigma)^2 - 1 as a function of t; its first root from the axis.
+    auto excess = [&](double t) {
+      const double a = ambient_at(std::cos(t));
+      const double cs = (A - a) / ((1 - a) * std::cos(t)), ss = C / ((1 - a) * std::sin(t));
+      return cs * cs + ss * ss - 1;
+    };
+    constexpr double step = 0.25 * std::numbers::pi / 180;
+    double before = excess(step);
+    for (double t = 2 * step; t <= kLargestCliffTilt + 1e-9; t += step) {
+      const double now = excess(t);
+      if ((before > 0) != (now > 0)) {
+        tilt = t - step * now / (now - before);
+        break;
+      }
+      before = now;
+    }
+  }
+  if (tilt < 0 || tilt > kLargestCliffTilt) return cliff_lamp(outline);
+  LightEstimate out;
+  out.direction = {std::sin(tilt) * cx, std::sin(tilt) * cy, std::cos(tilt)};
+  out.ambient = std::clamp(ambient_at(std::cos(tilt)), 0.0, 0.9);
+  out.samples = static_cast<int>(outline.size());
+  out.residual = std::sqrt(sq / static_cast<double>(outline.size()));
+  return out;
+}
+
+// A shadow on one side of the object, not a dark ring all round it.
+constexpr double kLeastConcentration = 0.3;
+// A rim fit whose ambient share is far above what the shadow shows is no rim: lit by the ambient
+// light alone a shadow reads at least a of the lit backdrop (a / (a + (1 - a) cos t) >= a), less
+// where the object's foot hides some of the ambient. On kiosk draws 0-3 every rim fit beside a
+// shadow is below the shadow's ratio or within 0.05 above it; the edge of the sphere-on-plate's
+// plate, a cliff read as a rim on draw 1, fitted 0.68 beside a shadow of 0.20.
+constexpr double kAmbientSlack = 0.15;
+
 }  // namespace
 
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
-                             const cv::Mat& soft_given) {
+                             const cv::Mat& soft_given, const CastShadow& shadow) {
+  const bool shadow_seen = shadow.pixels > 0 && shadow.concentration >= kLeastConcentration;
+  auto outline_lamp = [&](const std::vector<CliffSample>& outline) {
+    return shadow_seen ? shadow_cliff_lamp(outline, shadow) : cliff_lamp(outline);
+  };
   // The outward normal of the outline, from the gradient of the blurred mask.
   const cv::Mat soft = soft_given.empty() ? soft_silhouette(mask) : soft_given;
   cv::Mat gx, gy;
@@ -170,6 +250,9 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   constexpr double kProbe = 3;
   constexpr double kCliffRise = 0.02, kCliffShading = 0.5;
   constexpr double kCliffProbe = 2;
+  // A face's level is read further in, clear of its edge, where the pixels mix with what lies
+  // beside them (a lens's blur, a penumbra; see shadow_cliff_lamp).
+  constexpr double kFaceProbe = 5;
   for (int y = kEdge; y < mask.rows - kEdge; ++y) {
     const auto* m = mask.ptr<unsigned char>(y);
     const auto* d = inside_by.ptr<float>(y);
@@ -192,8 +275,14 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
       {
         const int jx = static_cast<int>(std::lround(x - kCliffProbe * nx)),
                   jy = static_cast<int>(std::lround(y - kCliffProbe * ny));
-        if (mask.at<unsigned char>(jy, jx) != 0)
-          outline.push_back({nx, ny, shading.at<float>(jy, jx)});
+        if (mask.at<unsigned char>(jy, jx) != 0) {
+          const double at_edge = shading.at<float>(jy, jx);
+          const int fx = static_cast<int>(std::lround(x - kFaceProbe * nx)),
+                    fy = static_cast<int>(std::lround(y - kFaceProbe * ny));
+          const bool deep = fx >= 0 && fy >= 0 && fx < mask.cols && fy < mask.rows &&
+                            mask.at<unsigned char>(fy, fx) != 0;
+          outline.push_back({nx, ny, at_edge, deep ? shading.at<float>(fy, fx) : at_edge});
+        }
       }
       // A cliff: lit like a face up to its edge, where a rim would be darker than inside.
       ++border;
@@ -204,7 +293,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   LightEstimate out;
   // Too little outline to say anything of the lamp; or mostly cliffs, more than the trimmed fit
   // below can leave out (a third).
-  if (rim.size() < 40 || 3 * rim.size() < 2 * border) return cliff_lamp(outline);
+  if (rim.size() < 40 || 3 * rim.size() < 2 * border) return outline_lamp(outline);
   // A thousand rim pixels are as good as all of them for three numbers, and cost a millisecond.
   if (rim.size() > 1500) {
     std::vector<RimSample> few;
@@ -231,6 +320,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
     rim = std::move(kept);
   }
   fit = search_all(rim);
+  if (shadow_seen && fit.ambient > shadow.ratio + kAmbientSlack) return outline_lamp(outline);
   {
     std::vector<double> rises;
     for (const RimSample& r : rim) rises.push_back(r.rise);
@@ -239,7 +329,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
     cv::minMaxLoc(inside_by, nullptr, &deepest, nullptr, nullptr, mask);
     const double lit = (1 - fit.ambient) * std::cos(fit.tilt);
     if (k <= 0 || 2 * (lit / k) * (lit / k) > kLargestRimRadius * deepest)
-      return cliff_lamp(outline);
+      return outline_lamp(outline);
   }
   out.direction = {std::sin(fit.tilt) * std::cos(fit.azimuth),
                    std::sin(fit.tilt) * std::sin(fit.azimuth), std::cos(fit.tilt)};

@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "pipeline/sfs/cast_shadow.hpp"
+
 namespace shadescan {
 
 struct LightEstimate {
@@ -23,7 +25,11 @@ struct LightEstimate {
 // An outline that shows no rim (mostly cliffs, or S rising too slowly for a rim) is read as a
 // cliff of one slant all round instead, whose S varies with the lamp's azimuth: the estimate
 // then has no ambient share, and `residual` is that sinusoid's.
+// shadow: the object's cast shadow (read_cast_shadow), if one was seen on one side of it. The
+// outline that shows no rim is then read under the shadow's azimuth and ambient share, which gives
+// the tilt of a face facing the camera too (a plate, whose edge alone says nothing of the lamp);
+// and a rim fit whose ambient share the shadow's darkness rules out is read so instead.
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
-                             const cv::Mat& soft = {});
+                             const cv::Mat& soft = {}, const CastShadow& shadow = {});
 
 }  // namespace shadescan

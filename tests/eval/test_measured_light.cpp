@@ -96,13 +96,22 @@ TEST(LightEstimate, ReadsTheLampFromAnOutlineThatIsNoRim) {
   }
 }
 
-TEST(LightEstimate, APlatesEdgeSwingsTooLittleToShowALamp) {
-  // Through the kiosk camera the sphere-on-plate's outline (its plate's edge) swings by about
-  // 0.03 round the outline: too little, and not the lamp's (13-34 deg off in azimuth when read).
-  for (int variant : {0, 6}) {
+TEST(LightEstimate, APlatesLampIsReadFromItsCastShadow) {
+  // Through the kiosk camera the sphere-on-plate's outline (its plate's edge) shows no lamp: it
+  // swings by about 0.03, not the lamp's way, and on draw 1 it fits the rim's law with an
+  // ambient share of 0.68, which the shadow beside it (0.20 of the lit paper) rules out. The
+  // shadow gives the azimuth and the ambient share; the plate's face, beside them, the tilt.
+  // Before: no lamp on draw 0, one 22 deg off on draw 1; NRMSE 0.135 and 0.095.
+  for (int variant : {0, 1}) {
     const synth::KioskCapture k = synth::kiosk_for("sphere-plate", variant);
     const synth::Scene scene = synth::kiosk_capture(synth::make_scene("sphere-plate"), k);
-    EXPECT_FALSE(reconstruct(scene.image, color_sfs("estimate")).light) << variant;
+    Params p;
+    p.mode = "color-sfs";
+    const Reconstruction r = reconstruct(scene.image, p);
+    ASSERT_TRUE(r.light) << variant;
+    EXPECT_LT(degrees_between(*r.light, synth::lamp_direction(k)), 3.0) << variant;
+    EXPECT_NEAR(r.ambient, k.ambient, 0.08) << variant;
+    EXPECT_LT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse, 0.06) << variant;
   }
 }
 
