@@ -36,6 +36,7 @@ FrameResult process_frame(const Frame& frame, const Params& params, const std::s
     result.objects = summarise_objects(r.outline);
     result.light = r.light;
     result.ambient = r.ambient;
+    result.work_factor = r.work_factor;
     result.model = std::move(model);
   } catch (const Error& e) {
     fail(e.kind(), e.what());

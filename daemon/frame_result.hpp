@@ -33,6 +33,9 @@ struct FrameResult {
   std::vector<ObjectSummary> objects;  // each its own connected mesh, largest first
   std::optional<cv::Vec3d> light;      // the lamp's direction, when the mode estimated it
   double ambient = 0;                  // and the ambient share of the light
+  // What the outline was found on and the grids count: the frame reduced this many times
+  // (pipeline/work_frame.hpp); 1 for a frame within work_pixels.
+  int work_factor = 1;
 
   std::optional<ErrorKind> error_kind;  // set exactly when the frame failed
   std::string error;

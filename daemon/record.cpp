@@ -27,6 +27,7 @@ nlohmann::json record_json(const FrameResult& r) {
       {"ok", r.ok()},
       {"error", nullptr},
   };
+  if (r.ok()) record["work_factor"] = r.work_factor;
   if (r.light) {
     record["light"] = {(*r.light)[0], (*r.light)[1], (*r.light)[2]};
     record["light_ambient"] = r.ambient;

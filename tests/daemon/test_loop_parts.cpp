@@ -101,6 +101,28 @@ TEST(ProcessFrame, TheRecordHasTheLightTheModeMeasured) {
   EXPECT_FALSE(paper.contains("light"));
 }
 
+// A frame above work_pixels is outlined reduced (issue 10): the record says by how much, as the
+// CLI's --json does; a frame that failed has no model and no factor.
+TEST(ProcessFrame, TheRecordSaysHowFarTheFrameWasReduced) {
+  Frame f;
+  f.bgr = cv::Mat(720, 1280, CV_8UC3, cv::Scalar(200, 200, 200));
+  cv::circle(f.bgr, {640, 360}, 150, cv::Scalar(40, 60, 200), cv::FILLED);
+  Params p;
+  p.mode = "color-sfs";  // work_pixels "auto": 640 x 480
+  const nlohmann::json reduced = record_json(process_frame(f, p, "hd"));
+  ASSERT_TRUE(reduced["ok"].get<bool>()) << reduced.dump();
+  EXPECT_EQ(reduced["work_factor"], 2);
+  p.mode = "paper";  // the paper's outline on the frame itself
+  const nlohmann::json whole = record_json(process_frame(f, p, "hd"));
+  ASSERT_TRUE(whole["ok"].get<bool>()) << whole.dump();
+  EXPECT_EQ(whole["work_factor"], 1);
+  f.bgr.setTo(cv::Scalar(200, 200, 200));
+  p.mode = "color-sfs";
+  const nlohmann::json empty = record_json(process_frame(f, p, "none"));
+  EXPECT_FALSE(empty["ok"].get<bool>());
+  EXPECT_FALSE(empty.contains("work_factor"));
+}
+
 // A background of another size than the frame fails that frame, with its record.
 TEST(ProcessFrame, BackgroundOfAnotherSizeFailsTheFrameNotTheDaemon) {
   Frame f;
