@@ -229,6 +229,11 @@ constexpr double kLeastConcentration = 0.3;
 // shadow is below the shadow's ratio or within 0.05 above it; the edge of the sphere-on-plate's
 // plate, a cliff read as a rim on draw 1, fitted 0.68 beside a shadow of 0.20.
 constexpr double kAmbientSlack = 0.15;
+// Nor is a rim fit steeper than a kiosk's lamp (kLargestCliffTilt) beside a shadow: the same
+// plate's edge fitted 37-55 deg on kiosk draws 2, 3, 8 and 9 (its NRMSE 0.139-0.147), which the
+// shadow's reading puts at 1-7 deg off the lamp (0.100-0.116). Of the scanned shapes' rims, the
+// few fitted steeper (camels, cows, an elephant, a dragon: 31-33 deg against lamps of 18-24)
+// move by 0.006 at most.
 
 }  // namespace
 
@@ -320,7 +325,8 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
     rim = std::move(kept);
   }
   fit = search_all(rim);
-  if (shadow_seen && fit.ambient > shadow.ratio + kAmbientSlack) return outline_lamp(outline);
+  if (shadow_seen && (fit.ambient > shadow.ratio + kAmbientSlack || fit.tilt > kLargestCliffTilt))
+    return outline_lamp(outline);
   {
     std::vector<double> rises;
     for (const RimSample& r : rim) rises.push_back(r.rise);

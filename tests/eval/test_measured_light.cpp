@@ -115,6 +115,20 @@ TEST(LightEstimate, APlatesLampIsReadFromItsCastShadow) {
   }
 }
 
+TEST(LightEstimate, ARimFitSteeperThanAKiosksLampGivesWayToTheShadow) {
+  // On draw 2 the plate's edge fits the rim's law with a lamp 45 deg off the axis (37 deg from
+  // the true one, 17 deg off): beside a shadow, a fit beyond a kiosk's lamp is not taken.
+  const synth::KioskCapture k = synth::kiosk_for("sphere-plate", 2);
+  const synth::Scene scene = synth::kiosk_capture(synth::make_scene("sphere-plate"), k);
+  Params p;
+  p.mode = "color-sfs";
+  const Reconstruction r = reconstruct(scene.image, p);
+  ASSERT_TRUE(r.light);
+  EXPECT_LT(degrees_between(*r.light, synth::lamp_direction(k)), 3.0);
+  EXPECT_LT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse, 0.125)
+      << "0.146 under the rim fit's lamp";
+}
+
 TEST(LightEstimate, CameraLightMakesNoEstimate) {
   const synth::Scene scene = synth::make_scene("lettered-dome");
   EXPECT_FALSE(reconstruct(scene.image, color_sfs("camera")).light);
