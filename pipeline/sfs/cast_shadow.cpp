@@ -20,8 +20,8 @@ constexpr int kLeastShadowPixels = 30;
 
 CastShadow read_cast_shadow(const cv::Mat& bgr, const cv::Mat& mask, const cv::Mat& light_field) {
   CastShadow out;
-  if (light_field.empty() || light_field.size() != mask.size() || bgr.size() != mask.size() ||
-      bgr.type() != CV_8UC3)
+  if (light_field.type() != CV_32F || mask.type() != CV_8U || bgr.type() != CV_8UC3 ||
+      light_field.size() != mask.size() || bgr.size() != mask.size() || mask.empty())
     return out;
   const double area = cv::countNonZero(mask);
   if (area == 0) return out;
@@ -50,7 +50,7 @@ CastShadow read_cast_shadow(const cv::Mat& bgr, const cv::Mat& mask, const cv::M
   if (dark < kLeastShadowPixels) return out;
   // The distance to the object; its gradient points away from the nearest object pixel.
   cv::Mat outside;
-  cv::distanceTransform(~mask, outside, cv::DIST_L2, 3);
+  cv::distanceTransform(mask == 0, outside, cv::DIST_L2, 3);
   double sx = 0, sy = 0;
   std::vector<double> ratios;
   in_shadow.row(0).setTo(0);

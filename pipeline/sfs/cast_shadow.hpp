@@ -14,13 +14,14 @@ struct CastShadow {
   // Mean of the unit vectors pointing away from the object at the shadow's pixels, 0..1: near 1
   // for a shadow on one side, near 0 for a dark ring all round (no lamp off the axis in it).
   double concentration = 0;
-  // The shadow's brightness over the lit backdrop's at the same pixel (the median of the shadow's
-  // pixels): a / (a + (1 - a) cos t) for ambient share a and lamp tilt t.
+  // The shadow's brightness over the lit backdrop's at the same pixel (the median over its core,
+  // a pixel in from its edge): a / (a + (1 - a) cos t) for ambient share a and lamp tilt t.
   double ratio = 1;
 };
 
-// bgr: the picture (CV_8UC3); mask: the objects (CV_8U, its size); light_field: the backdrop's
-// brightness at every pixel (BackdropModel::brightness, the mean of B, G, R), its size. The
+// bgr: the picture (CV_8UC3); mask: the objects (CV_8U, non-zero = object, its size);
+// light_field: the backdrop's brightness at every pixel (BackdropModel::brightness, the mean of
+// B, G, R; CV_32F), its size. The
 // shadow is the backdrop within about half the object's size of it that reads below
 // kShadowRatio of the lit backdrop (the penumbra's middle and darker). None is read without a
 // light field, or with fewer than kLeastShadowPixels such pixels.
