@@ -164,7 +164,7 @@ LightEstimate cliff_lamp(const std::vector<CliffSample>& outline) {
 //   cos t = F (1 - r) / (1 - F r),  a = r F
 // (the face's S over the lit backdrop's, both facing the camera). F is read kFaceProbe px in:
 // the face's first pixels mix with the shadow beside it, and the plate of kiosk draw 0 read from
-// 2 px in came out 27 deg off the axis against the lamp's 24, from 5 px in 24. An outline that
+// 2 px in came out 3 deg steeper than the lamp's 24, from 5 px in within 0.5 deg. An outline that
 // swings more meets the backdrop at a slant: with a tied to t by r, the smallest tilt that
 // explains A and C is the lamp's, as cliff_lamp takes it; none within a kiosk's reach leaves it
 // to cliff_lamp.
