@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <utility>
 #include <vector>
@@ -37,6 +38,89 @@ float median_ratio(const cv::Mat& bgr, const cv::Mat& brightness, const cv::Mat&
     }
   }
   return median_in_place(ratio);
+}
+
+// A hole that is a patch of the backdrop's colour painted on the object, lit brighter than
+// the dim holes above: a white label on a dome. It holds no edge inside, where a real hole
+// holds the object's edge wherever the object's pale rim reads as paper too, and either
+//  - passes without a step into object pixels of the backdrop's colour that are brighter than
+//    the backdrop (test_level): the patch's lit part, its less lit part reading as the paper.
+//    The paper seen through a real hole meets the object's edge in a step, however pale the
+//    object; across the brightness at which test_level begins, two neighbours on one smooth
+//    face differ by little;
+//  - or reads at least shaded_face of the lit backdrop and changes across its width by more
+//    than the paper's texture and the fall-off's fit leave (over a plane fitted to its
+//    brightness over the backdrop's): the face's shading. The paper seen through a hole, lit,
+//    is as flat as the paper round the object.
+// Measured on the kiosk's patches scene, whose white patch read as paper on 14 of 60 draws
+// (a hole of 1,300-3,400 px, the dome dented round it, NRMSE 0.076-0.135 against 0.03): edges
+// inside 0-0.4 % of its pixels, the brightness across it 0.17-0.31 of the backdrop's. The
+// scanned animals' real holes: 11-35 % edges (in shadow, 0.15-0.6 of the backdrop), but one
+// draw of four of a dragon's gap below its cream head none (kiosk draw 18: filled, NRMSE 0.151
+// -> 0.173). All on the 3x3 means the colour test reads.
+constexpr float kInnerStep = 0.03f;        // |dB| + |dG| + |dR| over the backdrop's B + G + R
+constexpr float kInnerEdgeShare = 0.02f;   // of the hole's pixels beside such a step
+constexpr float kPaleBorderShare = 0.25f;  // of the hole's border beside pale object pixels
+constexpr float kSmoothStep = 0.05f;       // the median step there, B + G + R over the backdrop's
+constexpr double kShadedRange = 0.1;       // brightness over the backdrop's, across the hole
+
+bool is_painted_patch(const cv::Mat& hole, const cv::Mat& pixels, const cv::Mat& smooth,
+                      const cv::Mat& brightness) {
+  auto sum = [&](cv::Point p) {
+    const cv::Vec3b c = smooth.at<cv::Vec3b>(p);
+    return float(c[0]) + c[1] + c[2];
+  };
+  auto l1 = [&](cv::Point p, cv::Point q) {
+    const cv::Vec3b a = smooth.at<cv::Vec3b>(p), b = smooth.at<cv::Vec3b>(q);
+    return std::abs(float(a[0]) - b[0]) + std::abs(float(a[1]) - b[1]) +
+           std::abs(float(a[2]) - b[2]);
+  };
+  int border = 0, area = 0, edges = 0;
+  std::vector<float> steps;
+  // The plane r = a + b x + c y through the brightness over the backdrop's, by least squares.
+  cv::Matx33d ata = cv::Matx33d::zeros();
+  cv::Vec3d atb(0, 0, 0);
+  for (int row = 0; row < hole.rows; ++row) {
+    for (int col = 0; col < hole.cols; ++col) {
+      if (hole.at<unsigned char>(row, col) == 0) continue;
+      const cv::Point p(col, row);
+      const float lit = 3 * brightness.at<float>(p);
+      if (lit <= 0) continue;
+      ++area;
+      const cv::Vec3d at(1, col, row);
+      ata += at * at.t();
+      atb += at * (sum(p) / lit);
+      bool edge = false, inner_edge = false;
+      float least = -1;
+      for (const cv::Point q : {cv::Point(col - 1, row), cv::Point(col + 1, row),
+                                cv::Point(col, row - 1), cv::Point(col, row + 1)}) {
+        if (q.x < 0 || q.y < 0 || q.x >= hole.cols || q.y >= hole.rows) continue;
+        if (hole.at<unsigned char>(q) != 0) {
+          inner_edge = inner_edge || l1(p, q) > kInnerStep * lit;
+          continue;
+        }
+        edge = true;
+        if (pixels.at<unsigned char>(q) != test_level) continue;
+        const float step = std::abs(sum(q) - sum(p)) / lit;
+        least = least < 0 ? step : std::min(least, step);
+      }
+      if (inner_edge) ++edges;
+      if (!edge) continue;
+      ++border;
+      if (least >= 0) steps.push_back(least);
+    }
+  }
+  if (area < 3 || static_cast<float>(edges) > kInnerEdgeShare * area) return false;
+  if (border > 0 && static_cast<float>(steps.size()) >= kPaleBorderShare * border &&
+      median_in_place(steps) < kSmoothStep)
+    return true;
+  cv::Vec3d plane;
+  if (!cv::solve(ata, atb, plane, cv::DECOMP_CHOLESKY)) return false;
+  const double n = area;
+  const cv::Vec2d centre(ata(0, 1) / n, ata(0, 2) / n);
+  const double level = plane[0] + plane[1] * centre[0] + plane[2] * centre[1];
+  const double across = std::hypot(plane[1], plane[2]) * 2 * std::sqrt(n / std::numbers::pi);
+  return level >= shaded_face && across > kShadedRange;
 }
 
 // The 3x3 mean the colour test reads: sensor noise and JPEG blocks would otherwise decide
@@ -85,8 +169,9 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
   const double min_area = std::max(16.0, params.min_object_area * frame);
   // Holes: a small one is filled (a highlight, a speck of the paper's colour), and so is one
   // mostly darker than the backdrop as a face is by its slope: a patch of the backdrop's colour
-  // painted on the object. A hole the object has (a handle's, between legs) shows the backdrop,
-  // lit or in the object's shadow, and is kept.
+  // painted on the object, and one lit brighter that holds no edge (is_painted_patch). A hole the
+  // object has (a handle's, between legs) shows the backdrop, lit or in the object's shadow, and is
+  // kept.
   {
     std::vector<std::vector<cv::Point>> contours;
     std::vector<cv::Vec4i> hierarchy;
@@ -102,8 +187,11 @@ cv::Mat backdrop_mask_of(const cv::Mat& bgr, const cv::Mat& smooth, const Backdr
       const cv::Mat dim = hole & (pixels(box) == test_dim);
       const int darker = cv::countNonZero(dim);
       const bool painted =
-          2 * darker > area && median_ratio(bgr(box), backdrop.brightness(box), dim) >= shaded_face;
-      if (area < 0.1 * min_area || painted) mask(box) |= hole;
+          area < 0.1 * min_area ||
+          (2 * darker > area &&
+           median_ratio(bgr(box), backdrop.brightness(box), dim) >= shaded_face) ||
+          is_painted_patch(hole, pixels(box), smooth(box), backdrop.brightness(box));
+      if (painted) mask(box) |= hole;
     }
   }
   // The 3x3 mean (and a JPEG's half-resolution colour) carries an object's colour a pixel out

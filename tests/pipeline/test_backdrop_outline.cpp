@@ -136,6 +136,103 @@ TEST(BackdropOutline, AHoleInTheObjectsShadowIsKeptAPaintedPatchFilled) {
             255);
 }
 
+// A red ring on grey paper (190) round a disc of the paper's colour lit from above, from `top`
+// of the paper's brightness at its top to `bottom` at its bottom: a white patch on a face
+// turning from the lamp.
+cv::Mat ring_round_pale_patch(double top, double bottom) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar::all(190));
+  for (int row = 170; row <= 310; ++row)
+    for (int col = 250; col <= 390; ++col)
+      if (std::hypot(col - 320.0, row - 240.0) <= 70)
+        img.at<cv::Vec3b>(row, col) = cv::Vec3b::all(
+            cv::saturate_cast<unsigned char>(190 * (top + (bottom - top) * (row - 170) / 140.0)));
+  cv::circle(img, {320, 240}, 100, cv::Scalar(40, 40, 200), 60);
+  return img;
+}
+
+// A white ring (240) whose inner rim darkens smoothly to 200, round a hole of radius 40 where
+// the paper reads 175: the rim's last pixels read as paper, and the step to the paper lies
+// inside what the colour test leaves as backdrop.
+cv::Mat white_ring_with_a_dark_rim() {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar::all(190));
+  for (int row = 100; row <= 380; ++row)
+    for (int col = 180; col <= 460; ++col) {
+      const double r = std::hypot(col - 320.0, row - 240.0);
+      if (r > 130) continue;
+      const double v = r < 40 ? 175 : r < 48 ? 200 + 5 * (r - 40) : 240;
+      img.at<cv::Vec3b>(row, col) = cv::Vec3b::all(cv::saturate_cast<unsigned char>(v));
+    }
+  return img;
+}
+
+int holes_in(const cv::Mat& mask) {
+  Params p = backdrop_params();
+  p.max_objects = 0;
+  int holes = 0;
+  for (const auto& c : outline_from_mask(mask, p).components)
+    holes += static_cast<int>(c.holes.size());
+  return holes;
+}
+
+double hole_area(const cv::Mat& mask) {
+  Params p = backdrop_params();
+  p.max_objects = 0;
+  double area = 0;
+  for (const auto& c : outline_from_mask(mask, p).components)
+    for (const auto& h : c.holes) area += cv::contourArea(h);
+  return area;
+}
+
+TEST(BackdropOutline, APalePatchPartlyLitAboveThePaperIsNoHole) {
+  const cv::Mat patch = ring_round_pale_patch(1.25, 0.9);
+  const cv::Mat mask = backdrop_mask(patch, backdrop_from_border(patch), backdrop_params());
+  EXPECT_EQ(mask.at<unsigned char>(300, 320), 255);  // the patch's part that reads as paper
+  EXPECT_EQ(holes_in(mask), 0);
+  // Nor is one lit like the paper all over, whose brightness changes across it as a face's
+  // shading does (0.15 of the paper's), where the paper seen through a hole is flat.
+  const cv::Mat shaded = ring_round_pale_patch(1.05, 0.9);
+  EXPECT_EQ(backdrop_mask(shaded, backdrop_from_border(shaded), backdrop_params())
+                .at<unsigned char>(240, 320),
+            255);
+  // A hole in the object's soft shadow, darkening across it, is still a hole.
+  const cv::Mat shadow = ring_round_pale_patch(0.45, 0.3);
+  EXPECT_EQ(backdrop_mask(shadow, backdrop_from_border(shadow), backdrop_params())
+                .at<unsigned char>(240, 320),
+            0);
+  const cv::Mat flat = ring_round_pale_patch(1.0, 1.0);
+  EXPECT_EQ(backdrop_mask(flat, backdrop_from_border(flat), backdrop_params())
+                .at<unsigned char>(240, 320),
+            0);
+  // The paper seen through a white ring is a hole, though the ring's rim passes into it
+  // without a step.
+  const cv::Mat ring = white_ring_with_a_dark_rim();
+  const cv::Mat holed = backdrop_mask(ring, backdrop_from_border(ring), backdrop_params());
+  EXPECT_EQ(holed.at<unsigned char>(240, 320), 0);
+  EXPECT_EQ(holes_in(holed), 1);
+  // Nor does a wide one (a white frame round it) whose edge is a step onto the paper, lit like
+  // the paper round the frame: its edge pixels are too few a share of its own for the step
+  // inside to count.
+  cv::Mat sharp(600, 800, CV_8UC3, cv::Scalar::all(190));
+  cv::rectangle(sharp, cv::Rect(20, 20, 760, 560), cv::Scalar::all(240), cv::FILLED);
+  cv::rectangle(sharp, cv::Rect(50, 50, 700, 500), cv::Scalar::all(190), cv::FILLED);
+  const cv::Mat through = backdrop_mask(sharp, backdrop_from_border(sharp), backdrop_params());
+  EXPECT_EQ(through.at<unsigned char>(300, 400), 0);
+  EXPECT_EQ(holes_in(through), 1);
+}
+
+// The patches scene through the kiosk camera, draws 7 and 12: the white patch's less lit part
+// reads as the paper beside it (1,495 and 1,663 px of hole before is_painted_patch); draws 17
+// and 41: all of it (3,300 px). A speck of a few px may stay.
+TEST(BackdropOutline, TheWhitePatchOnTheKiosksPatchesDomeIsNoHole) {
+  for (const int draw : {7, 12, 17, 41}) {
+    const synth::Scene s =
+        synth::kiosk_capture(synth::make_scene("patches"), synth::kiosk_for("patches", draw));
+    const cv::Mat mask = backdrop_mask(s.image, backdrop_from_border(s.image), backdrop_params());
+    EXPECT_LT(hole_area(mask), 50) << "draw " << draw;  // 1,495-3,300 px before
+    EXPECT_GT(iou(mask, s.mask), 0.97) << "draw " << draw;
+  }
+}
+
 TEST(BackdropOutline, AReferenceFrameOfTheEmptyBackdropServesAsTheBorderDoes) {
   synth::KioskCapture k;
   k.lamp_tilt_deg = 20;
