@@ -26,6 +26,10 @@ struct RimSample {
 // inside: 0.3-1.7 on the rims of every clean scene, up to 2.4 on the kiosk captures but for three
 // of 90 (3.9, 4.6, 16); 4.8 on the clean two-colour dome, whose base meets the backdrop at 48 deg.
 constexpr double kLargestRimRadius = 4;
+// Under a lamp within this of the axis no part of a rim lies in the attached shadow.
+constexpr double kLeastRiseTilt = 5 * std::numbers::pi / 180;
+// Fewer rim pixels facing the lamp than this and the rise is read over all of them.
+constexpr std::size_t kLeastRimSamples = 40;
 
 struct Fit {
   double tilt = 0, azimuth = 0;  // radians
@@ -328,8 +332,21 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   if (shadow_seen && (fit.ambient > shadow.ratio + kAmbientSlack || fit.tilt > kLargestCliffTilt))
     return outline_lamp(outline);
   {
+    // Where the rim turns away from a lamp off the axis its first pixels lie in the attached
+    // shadow and read the ambient share alone: S rises only beyond the terminator, and their
+    // rise of nearly 0 says nothing of R. They are left out of the median: the vase lit from
+    // its side (kiosk draws 10 and 21, half its rim turned away) read R at 4.6 and 7.8 times
+    // the largest distance inside, over kLargestRimRadius, and left a lamp 4 deg off the truth
+    // unused; without them 1.4 and 3.0 (draws 0 and 3, lit from above: 1.1 / 1.5 -> 1.0 / 1.1).
+    const double lx = std::sin(fit.tilt) * std::cos(fit.azimuth),
+                 ly = std::sin(fit.tilt) * std::sin(fit.azimuth);
     std::vector<double> rises;
-    for (const RimSample& r : rim) rises.push_back(r.rise);
+    for (const RimSample& r : rim)
+      if (fit.tilt < kLeastRiseTilt || predicted(r, lx, ly) > 0) rises.push_back(r.rise);
+    if (rises.size() < kLeastRimSamples) {
+      rises.clear();
+      for (const RimSample& r : rim) rises.push_back(r.rise);
+    }
     const double k = median_in_place(rises);
     double deepest = 0;
     cv::minMaxLoc(inside_by, nullptr, &deepest, nullptr, nullptr, mask);

@@ -129,6 +129,24 @@ TEST(LightEstimate, ARimFitSteeperThanAKiosksLampGivesWayToTheShadow) {
       << "0.146 under the rim fit's lamp";
 }
 
+TEST(LightEstimate, ARimTurnedFromTheLampStillShowsItsLamp) {
+  // Concave's outline turned away from the lamp lies in the attached shadow, where S reads the
+  // ambient share alone and does not rise for its first pixels: with those in, the rim's rise
+  // read a surface far flatter than the object is wide, the rim fit was taken for no rim and
+  // the lamp read round the outline instead (6.6 and 7.2 deg off on draws 2 and 8; NRMSE 0.058
+  // and 0.062).
+  for (int variant : {2, 8}) {
+    const synth::KioskCapture k = synth::kiosk_for("concave", variant);
+    const synth::Scene scene = synth::kiosk_capture(synth::make_scene("concave"), k);
+    Params p;
+    p.mode = "color-sfs";
+    const Reconstruction r = reconstruct(scene.image, p);
+    ASSERT_TRUE(r.light) << variant;
+    EXPECT_LT(degrees_between(*r.light, synth::lamp_direction(k)), 3.0) << variant;
+    EXPECT_LT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse, 0.055) << variant;
+  }
+}
+
 TEST(LightEstimate, CameraLightMakesNoEstimate) {
   const synth::Scene scene = synth::make_scene("lettered-dome");
   EXPECT_FALSE(reconstruct(scene.image, color_sfs("camera")).light);
