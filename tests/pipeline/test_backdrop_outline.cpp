@@ -183,7 +183,7 @@ double hole_area(const cv::Mat& mask) {
   return area;
 }
 
-TEST(BackdropOutline, APalePatchPartlyLitAboveThePaperIsNoHole) {
+TEST(BackdropOutline, APalePatchIsNoHoleThePaperSeenThroughIs) {
   const cv::Mat patch = ring_round_pale_patch(1.25, 0.9);
   const cv::Mat mask = backdrop_mask(patch, backdrop_from_border(patch), backdrop_params());
   EXPECT_EQ(mask.at<unsigned char>(300, 320), 255);  // the patch's part that reads as paper
@@ -199,6 +199,7 @@ TEST(BackdropOutline, APalePatchPartlyLitAboveThePaperIsNoHole) {
   EXPECT_EQ(backdrop_mask(shadow, backdrop_from_border(shadow), backdrop_params())
                 .at<unsigned char>(240, 320),
             0);
+  // Lit like the paper and as flat: the paper seen through, a hole.
   const cv::Mat flat = ring_round_pale_patch(1.0, 1.0);
   EXPECT_EQ(backdrop_mask(flat, backdrop_from_border(flat), backdrop_params())
                 .at<unsigned char>(240, 320),
@@ -209,9 +210,9 @@ TEST(BackdropOutline, APalePatchPartlyLitAboveThePaperIsNoHole) {
   const cv::Mat holed = backdrop_mask(ring, backdrop_from_border(ring), backdrop_params());
   EXPECT_EQ(holed.at<unsigned char>(240, 320), 0);
   EXPECT_EQ(holes_in(holed), 1);
-  // Nor does a wide one (a white frame round it) whose edge is a step onto the paper, lit like
-  // the paper round the frame: its edge pixels are too few a share of its own for the step
-  // inside to count.
+  // So is the paper seen through a wide white frame, lit like the paper round it: the frame's
+  // edge spills into too few of the hole's pixels for the step inside to count, and the step
+  // at the hole's border keeps it.
   cv::Mat sharp(600, 800, CV_8UC3, cv::Scalar::all(190));
   cv::rectangle(sharp, cv::Rect(20, 20, 760, 560), cv::Scalar::all(240), cv::FILLED);
   cv::rectangle(sharp, cv::Rect(50, 50, 700, 500), cv::Scalar::all(190), cv::FILLED);
