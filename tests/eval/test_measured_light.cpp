@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "eval/metrics.hpp"
 #include "eval/runner.hpp"
@@ -38,6 +39,26 @@ Params color_sfs(const std::string& light) {
 double nrmse(const synth::Scene& scene, const Params& p) {
   const Reconstruction r = reconstruct(scene.image, p);
   return eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse;
+}
+
+// A kiosk draw of a scene through the shipped color-sfs (its light measured, fused with the
+// silhouette): how far its lamp is from the true one, and its NRMSE.
+struct KioskRun {
+  synth::KioskCapture kiosk;
+  synth::Scene scene;
+  Reconstruction r;
+  double lamp_error_deg() const { return degrees_between(*r.light, synth::lamp_direction(kiosk)); }
+  double nrmse() const { return eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse; }
+};
+
+KioskRun shipped_color_sfs(const std::string& name, int variant) {
+  KioskRun run;
+  run.kiosk = synth::kiosk_for(name, variant);
+  run.scene = synth::kiosk_capture(synth::make_scene(name), run.kiosk);
+  Params p;
+  p.mode = "color-sfs";
+  run.r = reconstruct(run.scene.image, p);
+  return run;
 }
 
 TEST(LightEstimate, ReadsTheLampFromTheRimOfKioskPictures) {
@@ -103,30 +124,21 @@ TEST(LightEstimate, APlatesLampIsReadFromItsCastShadow) {
   // shadow gives the azimuth and the ambient share; the plate's face, beside them, the tilt.
   // Before: no lamp on draw 0, one 22 deg off on draw 1; NRMSE 0.135 and 0.095.
   for (int variant : {0, 1}) {
-    const synth::KioskCapture k = synth::kiosk_for("sphere-plate", variant);
-    const synth::Scene scene = synth::kiosk_capture(synth::make_scene("sphere-plate"), k);
-    Params p;
-    p.mode = "color-sfs";
-    const Reconstruction r = reconstruct(scene.image, p);
-    ASSERT_TRUE(r.light) << variant;
-    EXPECT_LT(degrees_between(*r.light, synth::lamp_direction(k)), 3.0) << variant;
-    EXPECT_NEAR(r.ambient, k.ambient, 0.08) << variant;
-    EXPECT_LT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse, 0.06) << variant;
+    const KioskRun run = shipped_color_sfs("sphere-plate", variant);
+    ASSERT_TRUE(run.r.light) << variant;
+    EXPECT_LT(run.lamp_error_deg(), 3.0) << variant;
+    EXPECT_NEAR(run.r.ambient, run.kiosk.ambient, 0.08) << variant;
+    EXPECT_LT(run.nrmse(), 0.06) << variant;
   }
 }
 
 TEST(LightEstimate, ARimFitSteeperThanAKiosksLampGivesWayToTheShadow) {
   // On draw 2 the plate's edge fits the rim's law with a lamp 45 deg off the axis (37 deg from
   // the true one, 17 deg off): beside a shadow, a fit beyond a kiosk's lamp is not taken.
-  const synth::KioskCapture k = synth::kiosk_for("sphere-plate", 2);
-  const synth::Scene scene = synth::kiosk_capture(synth::make_scene("sphere-plate"), k);
-  Params p;
-  p.mode = "color-sfs";
-  const Reconstruction r = reconstruct(scene.image, p);
-  ASSERT_TRUE(r.light);
-  EXPECT_LT(degrees_between(*r.light, synth::lamp_direction(k)), 3.0);
-  EXPECT_LT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse, 0.125)
-      << "0.146 under the rim fit's lamp";
+  const KioskRun run = shipped_color_sfs("sphere-plate", 2);
+  ASSERT_TRUE(run.r.light);
+  EXPECT_LT(run.lamp_error_deg(), 3.0);
+  EXPECT_LT(run.nrmse(), 0.125) << "0.146 under the rim fit's lamp";
 }
 
 TEST(LightEstimate, ARimTurnedFromTheLampStillShowsItsLamp) {
@@ -136,14 +148,10 @@ TEST(LightEstimate, ARimTurnedFromTheLampStillShowsItsLamp) {
   // the lamp read round the outline instead (6.6 and 7.2 deg off on draws 2 and 8; NRMSE 0.058
   // and 0.062).
   for (int variant : {2, 8}) {
-    const synth::KioskCapture k = synth::kiosk_for("concave", variant);
-    const synth::Scene scene = synth::kiosk_capture(synth::make_scene("concave"), k);
-    Params p;
-    p.mode = "color-sfs";
-    const Reconstruction r = reconstruct(scene.image, p);
-    ASSERT_TRUE(r.light) << variant;
-    EXPECT_LT(degrees_between(*r.light, synth::lamp_direction(k)), 3.0) << variant;
-    EXPECT_LT(eval::agreement(r.depth, eval::true_depth_at(scene, r)).nrmse, 0.055) << variant;
+    const KioskRun run = shipped_color_sfs("concave", variant);
+    ASSERT_TRUE(run.r.light) << variant;
+    EXPECT_LT(run.lamp_error_deg(), 3.0) << variant;
+    EXPECT_LT(run.nrmse(), 0.055) << variant;
   }
 }
 

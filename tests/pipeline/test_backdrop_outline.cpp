@@ -165,29 +165,30 @@ cv::Mat white_ring_with_a_dark_rim() {
   return img;
 }
 
-int holes_in(const cv::Mat& mask) {
-  Params p = backdrop_params();
-  p.max_objects = 0;
-  int holes = 0;
-  for (const auto& c : outline_from_mask(mask, p).components)
-    holes += static_cast<int>(c.holes.size());
-  return holes;
-}
-
-double hole_area(const cv::Mat& mask) {
-  Params p = backdrop_params();
-  p.max_objects = 0;
+// The holes of every object the outline finds in `mask`: how many, and their area in px.
+struct Holes {
+  int count = 0;
   double area = 0;
-  for (const auto& c : outline_from_mask(mask, p).components)
-    for (const auto& h : c.holes) area += cv::contourArea(h);
-  return area;
+};
+
+Holes holes_of(const cv::Mat& mask) {
+  Params p = backdrop_params();
+  p.max_objects = 0;
+  Holes out;
+  for (const auto& c : outline_from_mask(mask, p).components) {
+    for (const auto& h : c.holes) {
+      ++out.count;
+      out.area += cv::contourArea(h);
+    }
+  }
+  return out;
 }
 
 TEST(BackdropOutline, APalePatchIsNoHoleThePaperSeenThroughIs) {
   const cv::Mat patch = ring_round_pale_patch(1.25, 0.9);
   const cv::Mat mask = backdrop_mask(patch, backdrop_from_border(patch), backdrop_params());
   EXPECT_EQ(mask.at<unsigned char>(300, 320), 255);  // the patch's part that reads as paper
-  EXPECT_EQ(holes_in(mask), 0);
+  EXPECT_EQ(holes_of(mask).count, 0);
   // Nor is one lit like the paper all over, whose brightness changes across it as a face's
   // shading does (0.15 of the paper's), where the paper seen through a hole is flat.
   const cv::Mat shaded = ring_round_pale_patch(1.05, 0.9);
@@ -209,7 +210,7 @@ TEST(BackdropOutline, APalePatchIsNoHoleThePaperSeenThroughIs) {
   const cv::Mat ring = white_ring_with_a_dark_rim();
   const cv::Mat holed = backdrop_mask(ring, backdrop_from_border(ring), backdrop_params());
   EXPECT_EQ(holed.at<unsigned char>(240, 320), 0);
-  EXPECT_EQ(holes_in(holed), 1);
+  EXPECT_EQ(holes_of(holed).count, 1);
   // So is the paper seen through a wide white frame, lit like the paper round it: the frame's
   // edge spills into too few of the hole's pixels for the step inside to count, and the step
   // at the hole's border keeps it.
@@ -218,7 +219,7 @@ TEST(BackdropOutline, APalePatchIsNoHoleThePaperSeenThroughIs) {
   cv::rectangle(sharp, cv::Rect(50, 50, 700, 500), cv::Scalar::all(190), cv::FILLED);
   const cv::Mat through = backdrop_mask(sharp, backdrop_from_border(sharp), backdrop_params());
   EXPECT_EQ(through.at<unsigned char>(300, 400), 0);
-  EXPECT_EQ(holes_in(through), 1);
+  EXPECT_EQ(holes_of(through).count, 1);
 }
 
 // The patches scene through the kiosk camera, draws 7 and 12: the white patch's less lit part
@@ -229,7 +230,7 @@ TEST(BackdropOutline, TheWhitePatchOnTheKiosksPatchesDomeIsNoHole) {
     const synth::Scene s =
         synth::kiosk_capture(synth::make_scene("patches"), synth::kiosk_for("patches", draw));
     const cv::Mat mask = backdrop_mask(s.image, backdrop_from_border(s.image), backdrop_params());
-    EXPECT_LT(hole_area(mask), 50) << "draw " << draw;  // 1,495-3,300 px before
+    EXPECT_LT(holes_of(mask).area, 50) << "draw " << draw;  // 1,495-3,300 px before
     EXPECT_GT(iou(mask, s.mask), 0.97) << "draw " << draw;
   }
 }
