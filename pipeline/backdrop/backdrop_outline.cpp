@@ -56,8 +56,9 @@ float median_ratio(const cv::Mat& bgr, const cv::Mat& brightness, const cv::Mat&
 // (a hole of 1,300-3,400 px, the dome dented round it, NRMSE 0.076-0.135 against 0.03): edges
 // inside 0-0.4 % of its pixels, the brightness across it 0.17-0.31 of the backdrop's. The
 // scanned animals' real holes: 11-35 % edges (in shadow, 0.15-0.6 of the backdrop), but one
-// draw of four of a dragon's gap below its cream head none (kiosk draw 18: filled, NRMSE 0.151
-// -> 0.173). All on the 3x3 means the colour test reads.
+// draw of four of a dragon's gap below its head none, beside the head's edge, which is level
+// by being darker than any shadow: taken for pale it was filled (kiosk draw 18, NRMSE 0.151 ->
+// 0.173). All on the 3x3 means the colour test reads.
 constexpr float kInnerStep = 0.03f;        // |dB| + |dG| + |dR| over the backdrop's B + G + R
 constexpr float kInnerEdgeShare = 0.02f;   // of the hole's pixels beside such a step
 constexpr float kPaleBorderShare = 0.25f;  // of the hole's border beside pale object pixels
@@ -100,7 +101,8 @@ bool is_painted_patch(const cv::Mat& hole, const cv::Mat& pixels, const cv::Mat&
           continue;
         }
         edge = true;
-        if (pixels.at<unsigned char>(q) != test_level) continue;
+        // test_level is also what is darker than any shadow: only the pale side counts.
+        if (pixels.at<unsigned char>(q) != test_level || sum(q) <= lit) continue;
         const float step = std::abs(sum(q) - sum(p)) / lit;
         least = least < 0 ? step : std::min(least, step);
       }

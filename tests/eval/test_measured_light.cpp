@@ -263,6 +263,22 @@ TEST(PriorFusion, ScannedAnimalsThroughTheKioskAreAsGoodAsTheSilhouette) {
   }
 }
 
+// The scanned dragon through the kiosk, draw 18: the gap below its head shows the paper in its
+// shadow (0.15 of the lit paper), beside the head's shadowed edge, which is darker than any
+// shadow and so object by its level, not pale. Taken for a pale paint's patch it was filled
+// (footprint IoU 0.985 -> 0.979, NRMSE 0.151 -> 0.173).
+TEST(BackdropOutline, AHoleBesideAnObjectsDarkEdgeIsKept) {
+  eval::EvalOptions o;
+  o.scenes = {"ChineseDragon-10kv-1"};
+  o.modes = {"color-sfs"};
+  o.captures = {"kiosk"};
+  o.kiosk_variant = 18;
+  const auto rows = eval::run_eval(o);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_GT(rows[0].iou, 0.983);
+  EXPECT_LT(rows[0].agreement.nrmse, 0.16);
+}
+
 // Issue 9: where the shading is informative the fused depth is better than the silhouette. The
 // vase through the kiosk (draw 0): its rims beside the cast shadow and its cliffs told apart, its
 // single paint settled, the fused depth is 0.091 against inflation's 0.178 (0.162 before both;
