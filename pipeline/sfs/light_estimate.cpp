@@ -37,6 +37,11 @@ struct Fit {
   double error = 0;  // sum of squared residuals
 };
 
+// The unit vector towards a lamp `tilt` off the axis, towards `azimuth` in the image plane.
+cv::Vec3d lamp_at(double tilt, double azimuth) {
+  return {std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), std::cos(tilt)};
+}
+
 double predicted(const RimSample& r, double lx, double ly) {
   return std::max(0.0, r.nx * lx + r.ny * ly);
 }
@@ -152,8 +157,7 @@ LightEstimate cliff_lamp(const std::vector<CliffSample>& outline) {
   if (tilt > kLargestCliffTilt) return none;
   const double azimuth = std::atan2(abc[2], abc[1]);
   LightEstimate out;
-  out.direction = {std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth),
-                   std::cos(tilt)};
+  out.direction = lamp_at(tilt, azimuth);
   out.samples = static_cast<int>(outline.size());
   out.residual = residual;
   return out;
@@ -315,8 +319,8 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   // Cliffs and pixels where the object meets another read the face's shading, not the rim's:
   // the worst third of the residuals is left out and the lamp fitted again.
   {
-    const double lx = std::sin(fit.tilt) * std::cos(fit.azimuth),
-                 ly = std::sin(fit.tilt) * std::sin(fit.azimuth);
+    const cv::Vec3d lamp = lamp_at(fit.tilt, fit.azimuth);
+    const double lx = lamp[0], ly = lamp[1];
     std::vector<std::pair<double, std::size_t>> residual;
     for (std::size_t i = 0; i < rim.size(); ++i) {
       const double e = rim[i].s - (fit.ambient + (1 - fit.ambient) * predicted(rim[i], lx, ly));
@@ -338,8 +342,8 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
     // its side (kiosk draws 10 and 21, half its rim turned away) read R at 4.6 and 7.8 times
     // the largest distance inside, over kLargestRimRadius, and left a lamp 4 deg off the truth
     // unused; without them 1.4 and 3.0 (draws 0 and 3, lit from above: 1.1 / 1.5 -> 1.0 / 1.1).
-    const double lx = std::sin(fit.tilt) * std::cos(fit.azimuth),
-                 ly = std::sin(fit.tilt) * std::sin(fit.azimuth);
+    const cv::Vec3d lamp = lamp_at(fit.tilt, fit.azimuth);
+    const double lx = lamp[0], ly = lamp[1];
     std::vector<double> rises;
     for (const RimSample& r : rim)
       if (fit.tilt < kLeastRiseTilt || predicted(r, lx, ly) > 0) rises.push_back(r.rise);
@@ -354,8 +358,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
     if (k <= 0 || 2 * (lit / k) * (lit / k) > kLargestRimRadius * deepest)
       return outline_lamp(outline);
   }
-  out.direction = {std::sin(fit.tilt) * std::cos(fit.azimuth),
-                   std::sin(fit.tilt) * std::sin(fit.azimuth), std::cos(fit.tilt)};
+  out.direction = lamp_at(fit.tilt, fit.azimuth);
   out.ambient = fit.ambient;
   out.samples = static_cast<int>(rim.size());
   out.residual = std::sqrt(fit.error / static_cast<double>(rim.size()));
