@@ -24,6 +24,7 @@
 #include "pipeline/sfs/cast_shadow.hpp"
 #include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/eikonal.hpp"
+#include "pipeline/sfs/inflation.hpp"
 #include "pipeline/sfs/materials.hpp"
 #include "render/render.hpp"
 #include "synth/capture.hpp"
@@ -251,6 +252,14 @@ void BM_FastMarchingOblique(benchmark::State& state) {
   state.counters["pixels"] = cv::countNonZero(g.mask);
 }
 
+// The silhouette prior the march's depth is fused with, on the solve's grid: the piece's
+// inflation and the union of its inscribed balls (two envelopes of parabolas over the grid).
+void BM_SilhouettePrior(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  const cv::Mat inside = distance_inside(g.mask);
+  for (auto _ : state) benchmark::DoNotOptimize(silhouette_prior(g.mask, inside));
+}
+
 // The whole color-sfs stage (grid, paints, albedo, shading and its fill, rims, fast marching).
 void BM_ColorSfs(benchmark::State& state) {
   const auto& s = scene(static_cast<int>(state.range(0)));
@@ -348,6 +357,7 @@ BENCHMARK(BM_SfsAlbedo) SIZES;
 BENCHMARK(BM_SfsRimSeeds) SIZES;
 BENCHMARK(BM_FastMarching) SIZES;
 BENCHMARK(BM_FastMarchingOblique) SIZES;
+BENCHMARK(BM_SilhouettePrior) SIZES;
 BENCHMARK(BM_ColorSfs) SIZES;
 BENCHMARK(BM_Reconstruct)
     ->ArgsProduct({{480, 1080}, {0, 1, 2}})

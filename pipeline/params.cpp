@@ -189,8 +189,10 @@ const std::vector<Field>& fields() {
            &Params::sfs_light, {"estimate", "camera"});
     choice("sfs_prior",
            "color-sfs: inflation (the depth fused with the inflated silhouette, the more the two "
-           "disagree) | none (the shading's depth alone)",
-           &Params::sfs_prior, {"inflation", "none"});
+           "disagree: the mean of each piece inflated as one round body and of the union of its "
+           "inscribed balls) | piece (fused with the first of those alone, as before 2026-12-25) "
+           "| none (the shading's depth alone)",
+           &Params::sfs_prior, {"inflation", "piece", "none"});
     flag("solid",
          "true: the model is closed into a watertight solid (walls down the outline, a flat "
          "back) for 3D printing; false: the relief alone, an open surface",

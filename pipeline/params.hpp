@@ -63,7 +63,9 @@ struct Params {
   // backdrop); "camera" takes the paper's lamp at the camera.
   std::string sfs_light = "estimate";
   // color-sfs: "inflation" fuses the shading's depth with the inflated silhouette, as far as the
-  // two disagree (sfs/prior_fusion.hpp); "none" keeps the shading's depth alone.
+  // two disagree (sfs/prior_fusion.hpp; the prior is sfs/inflation.hpp's silhouette_prior);
+  // "piece" fuses it with inflation() alone, the prior before 2026-12-25; "none" keeps the
+  // shading's depth alone.
   std::string sfs_prior = "inflation";
 
   // The published model (io/model.hpp): the relief as it is, an open surface, or closed into a

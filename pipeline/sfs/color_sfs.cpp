@@ -468,16 +468,18 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   } else {
     out.depth = fast_marching(speed, mask, seeds, f);
   }
-  if (params.sfs_prior == "inflation") {
+  if (params.sfs_prior != "none") {
     // Under a light other than the paper's the solve rests on the lamp's estimate, or on the
     // camera's lamp where a rough rim fit gave none to solve by: the silhouette then weighs more,
     // less so where that light was solved by and the paints are paints, not pieces of the frame's
     // colours (without the ambient share's condition, clean scanned animals, whose rims read a
     // tilt and whose 2-4 paints settle, were taken at three quarters: clean mean 0.1454 ->
     // 0.1462).
-    out.shading_share = fuse_with_inflation(out.depth, mask, inflation(mask, inside_by), f,
-                                            departs_from_paper(out.light),
-                                            solved_by_light && out.materials.settled);
+    const cv::Mat prior = params.sfs_prior == "piece" ? inflation(mask, inside_by)
+                                                      : silhouette_prior(mask, inside_by);
+    out.shading_share =
+        fuse_with_inflation(out.depth, mask, prior, f, departs_from_paper(out.light),
+                            solved_by_light && out.materials.settled);
   }
   return out;
 }
