@@ -176,21 +176,6 @@ TEST(MeasuredLight, HoldsTheDomeUnderAHeldOutKioskLamp) {
   EXPECT_NEAR(nrmse(clean, color_sfs("estimate")), nrmse(clean, color_sfs("camera")), 0.002);
 }
 
-TEST(Inflation, ADiscComesOutAHemisphere) {
-  cv::Mat mask = cv::Mat::zeros(201, 201, CV_8U);
-  cv::circle(mask, {100, 100}, 80, cv::Scalar(255), cv::FILLED);
-  cv::Mat inside;
-  cv::distanceTransform(mask, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  const cv::Mat z = inflation(mask, inside);
-  const double r = 80.5;  // the distance transform's radius: to the first backdrop pixel
-  EXPECT_NEAR(z.at<float>(100, 100), r, 1.0);
-  for (const int dx : {20, 40, 60, 75}) {
-    const double truth = std::sqrt(r * r - double(dx) * dx);
-    EXPECT_NEAR(z.at<float>(100, 100 + dx), truth, 0.03 * r) << dx;
-  }
-  EXPECT_EQ(z.at<float>(0, 0), 0.0f);
-}
-
 TEST(Inflation, IsAModeOfItsOwnWithTheBackdropOutline) {
   const synth::Scene scene = synth::make_scene("lettered-dome");
   Params p;

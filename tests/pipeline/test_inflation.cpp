@@ -1,5 +1,5 @@
-// The silhouette priors of sfs/inflation.hpp: the union of inscribed balls against its
-// definition, and what it gives a thin part beside a wide one.
+// The silhouette priors of sfs/inflation.hpp: each piece one round body, the union of inscribed
+// balls against its definition, and what each gives a thin part beside a wide one.
 
 #include "pipeline/sfs/inflation.hpp"
 
@@ -48,18 +48,20 @@ TEST(BallInflation, IsTheHeightOfTheHighestInscribedBall) {
   }
 }
 
-TEST(BallInflation, ADiscComesOutAHemisphere) {
+TEST(Inflation, ADiscComesOutAHemisphereUnderEitherPrior) {
   cv::Mat mask = cv::Mat::zeros(201, 241, CV_8U);
   cv::circle(mask, {120, 100}, 80, cv::Scalar(255), cv::FILLED);
-  const cv::Mat z = ball_inflation(mask, inside_of(mask));
+  const cv::Mat inside = inside_of(mask);
   const double r = 80.5;  // the distance transform's radius: to the first backdrop pixel
-  EXPECT_NEAR(z.at<float>(100, 120), r, 1.0);
-  for (const int dx : {20, 40, 60, 75}) {
-    const double truth = std::sqrt(r * r - double(dx) * dx);
-    EXPECT_NEAR(z.at<float>(100, 120 + dx), truth, 0.03 * r) << dx;
+  for (const cv::Mat& z : {inflation(mask, inside), ball_inflation(mask, inside)}) {
+    EXPECT_NEAR(z.at<float>(100, 120), r, 1.0);
+    for (const int dx : {20, 40, 60, 75}) {
+      const double truth = std::sqrt(r * r - double(dx) * dx);
+      EXPECT_NEAR(z.at<float>(100, 120 + dx), truth, 0.03 * r) << dx;
+    }
+    EXPECT_EQ(z.at<float>(0, 0), 0.0f);
+    EXPECT_EQ(z.at<float>(100, 230), 0.0f);
   }
-  EXPECT_EQ(z.at<float>(0, 0), 0.0f);
-  EXPECT_EQ(z.at<float>(100, 230), 0.0f);
 }
 
 TEST(BallInflation, ALegIsAsThickAsItIsWideBesideABelly) {
