@@ -11,7 +11,7 @@ namespace {
 // Below kDisagree the shading's depth is not taken at all, from kAgree on wholly (before the
 // light's discount). The smooth scenes' shading and silhouette correlate at 0.63-1.0; the scanned
 // animals' at -0.3-0.86, worse under the kiosk's lamp. Under a measured light that is not the
-// paper's the shading keeps a quarter of its share, or three quarters where the paints settled:
+// paper's the shading keeps a tenth of its share, or three quarters where the paints settled:
 // a kiosk frame whose chromaticities no k fits within the tolerance is cut into the most paints
 // allowed (the lamp's and the ambient's tints, JPEG's colour, pixels mixing two paints), and each
 // piece's albedo, read off its own pixels and borders, carries errors the shading passes on
@@ -19,10 +19,13 @@ namespace {
 // 0.027-0.040, kiosk draws 0-3); the vase's frame settles at 4-5 paints, and its shading alone
 // is 0.05-0.09 on three of those draws against the silhouette's 0.18. Chosen on the benchmark's
 // kiosk (variant 0) and variant 1; see eval/README-eval.md for the figures on the captures held
-// out.
+// out. The tenth was a quarter, chosen with the piece's inflation as the prior; re-tried with the
+// union of balls in it (inflation.hpp), 0.25 -> 0.1 took all 31 kiosk scenes 0.1566 -> 0.1559
+// and 0.1574 -> 0.1566 over held-out draws 40-79 and 80-119 (chosen on 0-19).
+// Even at 0 the shading would bring each object's height: the prior is scaled to its depth.
 constexpr double kDisagree = 0.3;
 constexpr double kAgree = 0.8;
-constexpr double kMeasuredLightTrust = 0.25;
+constexpr double kMeasuredLightTrust = 0.1;
 constexpr double kSettledPaintsTrust = 0.75;
 
 double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask) {

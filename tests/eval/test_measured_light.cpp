@@ -194,7 +194,7 @@ TEST(PriorFusion, TheShadingsShareFollowsItsAgreementWithTheSilhouette) {
   EXPECT_DOUBLE_EQ(shading_share(0.55, false), 0.5);
   EXPECT_DOUBLE_EQ(shading_share(0.3, false), 0.0);
   EXPECT_DOUBLE_EQ(shading_share(-0.4, false), 0.0);
-  EXPECT_DOUBLE_EQ(shading_share(0.95, true), 0.25) << "a corrected light is trusted less";
+  EXPECT_DOUBLE_EQ(shading_share(0.95, true), 0.1) << "a corrected light is trusted less";
   EXPECT_DOUBLE_EQ(shading_share(0.95, true, true), 0.75) << "paints that settled, more";
   EXPECT_DOUBLE_EQ(shading_share(0.55, true, true), 0.375);
   EXPECT_DOUBLE_EQ(shading_share(0.95, false, true), 1.0);
@@ -281,8 +281,8 @@ TEST(PriorFusion, TheVaseThroughTheKioskIsFarBetterThanItsSilhouette) {
 
 // A clean render's scanned animal: its rough rim reads a lamp off the axis that is not there,
 // with no ambient share, and its two to four paints settle. That light is no kiosk's: the
-// shading keeps the quarter share (three quarters cost the clean scanned shapes 0.1454 ->
-// 0.1462).
+// shading keeps the share of a light not solved by, a tenth (three quarters cost the clean
+// scanned shapes 0.1454 -> 0.1462).
 TEST(PriorFusion, ARimsTiltWithoutAmbientLightEarnsNoTrust) {
   if (!eval::mesh_directory()) GTEST_SKIP() << "libcgal-demo's meshes are not installed";
   const synth::Scene scene = eval::make_scanned_scene(*eval::find_scanned("elephant-0"), {});
@@ -293,7 +293,7 @@ TEST(PriorFusion, ARimsTiltWithoutAmbientLightEarnsNoTrust) {
   ASSERT_GT(sfs.light.samples, 0);
   ASSERT_GT(degrees_between(sfs.light.direction, {0, 0, 1}), 5.0);
   ASSERT_LT(sfs.light.ambient, 0.1);
-  EXPECT_LE(sfs.shading_share, 0.25);
+  EXPECT_LE(sfs.shading_share, 0.1);
 }
 
 TEST(KioskVariant, IsAnotherDrawOfTheSameScene) {
