@@ -65,8 +65,9 @@ TEST(Inflation, ADiscComesOutAHemisphereUnderEitherPrior) {
 }
 
 TEST(BallInflation, ALegIsAsThickAsItIsWideBesideABelly) {
-  // A belly of radius 60 with a leg 11 px wide, 70 px long: the leg's middle is a cylinder of
-  // radius 5.5 under the balls, where the whole piece's inflation gives it the belly's curvature.
+  // A belly of radius 60 with a leg 11 px wide, 100 px of it clear of the belly: the leg is a
+  // cylinder of radius 5.5 under the balls, where the whole piece's inflation gives it the
+  // belly's curvature.
   cv::Mat mask = cv::Mat::zeros(160, 260, CV_8U);
   cv::circle(mask, {80, 80}, 60, cv::Scalar(255), cv::FILLED);
   cv::rectangle(mask, cv::Rect(130, 75, 110, 11), cv::Scalar(255), cv::FILLED);
