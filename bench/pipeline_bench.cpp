@@ -26,6 +26,7 @@
 #include "pipeline/sfs/eikonal.hpp"
 #include "pipeline/sfs/inflation.hpp"
 #include "pipeline/sfs/materials.hpp"
+#include "pipeline/sfs/walls.hpp"
 #include "render/render.hpp"
 #include "synth/capture.hpp"
 #include "synth/scene.hpp"
@@ -260,6 +261,25 @@ void BM_SilhouettePrior(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(silhouette_prior(g.mask, inside));
 }
 
+// The walls' search on the solve's grid (the dome's outline is all rim: none found), and the
+// distance past walls where there are some (its left tenth of border pixels taken for one).
+void BM_StraightWalls(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(straight_walls(g.mask, g.seeds));
+}
+
+void BM_DistancePastWalls(benchmark::State& state) {
+  const auto& g = sfs_grid(static_cast<int>(state.range(0)));
+  const cv::Mat inside = distance_inside(g.mask);
+  cv::Mat inner;
+  cv::erode(g.mask, inner, cv::Mat());
+  cv::Mat walls = g.mask & ~inner;
+  const cv::Rect box = cv::boundingRect(g.mask);
+  walls.colRange(box.x + box.width / 10, walls.cols).setTo(0);
+  for (auto _ : state) benchmark::DoNotOptimize(distance_past_walls(g.mask, walls, inside));
+  state.counters["walls"] = cv::countNonZero(walls);
+}
+
 // The whole color-sfs stage (grid, paints, albedo, shading and its fill, rims, fast marching).
 void BM_ColorSfs(benchmark::State& state) {
   const auto& s = scene(static_cast<int>(state.range(0)));
@@ -358,6 +378,8 @@ BENCHMARK(BM_SfsRimSeeds) SIZES;
 BENCHMARK(BM_FastMarching) SIZES;
 BENCHMARK(BM_FastMarchingOblique) SIZES;
 BENCHMARK(BM_SilhouettePrior) SIZES;
+BENCHMARK(BM_StraightWalls) SIZES;
+BENCHMARK(BM_DistancePastWalls) SIZES;
 BENCHMARK(BM_ColorSfs) SIZES;
 BENCHMARK(BM_Reconstruct)
     ->ArgsProduct({{480, 1080}, {0, 1, 2}})

@@ -6,7 +6,7 @@ shadescan_library(shadescan_pipeline
   HEADERS params.hpp modes.hpp reconstruct.hpp work_frame.hpp pixel_values.hpp object_samples.hpp seeded_rng.hpp
           paper/outline.hpp paper/vertices.hpp paper/mesh.hpp paper/intensity.hpp
           paper/flat_regions.hpp paper/mesh_boundary.hpp paper/cutting.hpp paper/median_smooth.hpp
-          kmeans.hpp sfs/materials.hpp sfs/albedo.hpp sfs/eikonal.hpp sfs/color_sfs.hpp sfs/tsai_shah.hpp sfs/light_estimate.hpp sfs/inflation.hpp sfs/prior_fusion.hpp sfs/soft_silhouette.hpp sfs/cast_shadow.hpp
+          kmeans.hpp sfs/materials.hpp sfs/albedo.hpp sfs/eikonal.hpp sfs/color_sfs.hpp sfs/tsai_shah.hpp sfs/light_estimate.hpp sfs/inflation.hpp sfs/prior_fusion.hpp sfs/soft_silhouette.hpp sfs/cast_shadow.hpp sfs/walls.hpp
           backdrop/backdrop_model.hpp backdrop/backdrop_outline.hpp
           backdrop/half_coverage.hpp backdrop/colour_test.hpp backdrop/rim_bands.hpp
           backdrop/neutral_objects.hpp backdrop/sharp_step.hpp backdrop/shaded_parts.hpp
@@ -14,7 +14,7 @@ shadescan_library(shadescan_pipeline
   SOURCES params.cpp modes.cpp reconstruct.cpp work_frame.cpp pixel_values.cpp object_samples.cpp
           paper/outline.cpp paper/vertices.cpp paper/mesh_cgal.cpp paper/intensity.cpp
           paper/flat_regions.cpp paper/mesh_boundary.cpp paper/cutting.cpp paper/median_smooth.cpp
-          kmeans.cpp sfs/materials.cpp sfs/albedo.cpp sfs/eikonal.cpp sfs/color_sfs.cpp sfs/tsai_shah.cpp sfs/light_estimate.cpp sfs/inflation.cpp sfs/prior_fusion.cpp sfs/soft_silhouette.cpp sfs/cast_shadow.cpp
+          kmeans.cpp sfs/materials.cpp sfs/albedo.cpp sfs/eikonal.cpp sfs/color_sfs.cpp sfs/tsai_shah.cpp sfs/light_estimate.cpp sfs/inflation.cpp sfs/prior_fusion.cpp sfs/soft_silhouette.cpp sfs/cast_shadow.cpp sfs/walls.cpp
           backdrop/backdrop_model.cpp backdrop/backdrop_outline.cpp
           backdrop/half_coverage.cpp backdrop/rim_bands.cpp
           backdrop/neutral_objects.cpp backdrop/shaded_parts.cpp backdrop/box_mean.cpp

@@ -187,12 +187,14 @@ const std::vector<Field>& fields() {
            "ambient share read from the rim) | camera (a lamp at the camera, no ambient: the "
            "paper's assumption)",
            &Params::sfs_light, {"estimate", "camera"});
-    choice("sfs_prior",
-           "color-sfs: inflation (the depth fused with the inflated silhouette, the more the two "
-           "disagree: the mean of each piece inflated as one round body and of the union of its "
-           "inscribed balls) | piece (fused with the first of those alone, as before 2026-12-25) "
-           "| none (the shading's depth alone)",
-           &Params::sfs_prior, {"inflation", "piece", "none"});
+    choice(
+        "sfs_prior",
+        "color-sfs: inflation (the depth fused with the inflated silhouette, the more the two "
+        "disagree: the mean of each piece inflated as one round body and of the union of its "
+        "inscribed balls, measured from the rims past a straight end with none: a can lying down) "
+        "| piece (fused with the first of those alone, to the whole outline, as before "
+        "2026-12-25) | none (the shading's depth alone)",
+        &Params::sfs_prior, {"inflation", "piece", "none"});
     flag("solid",
          "true: the model is closed into a watertight solid (walls down the outline, a flat "
          "back) for 3D printing; false: the relief alone, an open surface",

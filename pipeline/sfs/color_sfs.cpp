@@ -12,6 +12,7 @@
 #include "pipeline/sfs/inflation.hpp"
 #include "pipeline/sfs/prior_fusion.hpp"
 #include "pipeline/sfs/soft_silhouette.hpp"
+#include "pipeline/sfs/walls.hpp"
 
 namespace shadescan {
 
@@ -475,8 +476,15 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
     // colours (without the ambient share's condition, clean scanned animals, whose rims read a
     // tilt and whose 2-4 paints settle, were taken at three quarters: clean mean 0.1454 ->
     // 0.1462).
-    const cv::Mat prior = params.sfs_prior == "piece" ? inflation(mask, inside_by)
-                                                      : silhouette_prior(mask, inside_by);
+    // Measured from the rims, past the straight walls the march was not seeded at: a vase's
+    // mouth and foot stand at its full height (kiosk draws 40-119, held out: the vase 0.130 ->
+    // 0.113, no other scene's mean moved by more than 0.0003). "piece" stays the `inflation`
+    // mode's prior as it is.
+    const cv::Mat prior =
+        params.sfs_prior == "piece"
+            ? inflation(mask, inside_by)
+            : silhouette_prior(mask,
+                               distance_past_walls(mask, straight_walls(mask, seeds), inside_by));
     out.shading_share =
         fuse_with_inflation(out.depth, mask, prior, f, departs_from_paper(out.light),
                             solved_by_light && out.materials.settled);

@@ -120,6 +120,34 @@ TEST(ColorSfs, AnObjectBlackAllOverComesOutFlat) {
   EXPECT_LT(hi, 20.0);  // not a cone of slope 50 (2000 px high)
 }
 
+// A can lying on a white backdrop, lit from the camera and by ambient light: its long sides are
+// rims, its flat ends are seen edge-on, walls the surface stands at its full height beside. The
+// ambient share the rims show is a light other than the paper's, so the silhouette prior gets a
+// quarter of the depth.
+TEST(ColorSfs, ACanLyingDownStandsAtItsFullHeightAtItsEnds) {
+  const double r = 30;
+  cv::Mat bgr(100, 220, CV_8UC3, cv::Scalar::all(255));
+  cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8U);
+  const double cy = 49.5;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const double dy = std::abs(y - cy);
+    if (dy >= r) continue;
+    const double s = 0.3 + 0.7 * std::sqrt(r * r - dy * dy) / r;  // ambient + n . l
+    for (int x = 30; x < 190; ++x) {
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(40, 90, 200) * s;
+      mask.at<unsigned char>(y, x) = 255;
+    }
+  }
+  Params p;
+  p.sfs_downsample = 1;
+  const ShadingDepth sfs = color_sfs(bgr, mask, p);
+  const float middle = sfs.depth.at<float>(50, 110);
+  EXPECT_GT(middle, 20.0f);
+  EXPECT_LT(sfs.shading_share, 1.0);
+  // 0.97-1.0 of it; fused with a prior that took the ends for outline, 0.81-0.84.
+  for (const int x : {30, 31, 188, 189}) EXPECT_GT(sfs.depth.at<float>(50, x), 0.92 * middle) << x;
+}
+
 TEST(RimSeeds, SeedOnlyWhereTheSilhouetteIsARim) {
   // A bar whose left half is a cylinder lying along it (S rising from the long sides inwards, a
   // rim) and whose right half is uniformly dark (a cliff: dark, but not rising inwards).
