@@ -93,7 +93,9 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   const cv::Mat inside_by = distance.empty() ? distance_inside(mask) : distance;
 
   cv::Mat seeds = cv::Mat::zeros(mask.size(), CV_8U);
-  std::vector<char> has_rim(static_cast<std::size_t>(count), 0);
+  // Per part: its border pixels with the backdrop beside them, and how many of those are rims.
+  std::vector<int> outline_pixels(static_cast<std::size_t>(count), 0);
+  std::vector<int> rim_pixels(static_cast<std::size_t>(count), 0);
   auto outside = [&](cv::Point p, auto&& each) {
     const cv::Point around[] = {{p.x - 1, p.y}, {p.x + 1, p.y}, {p.x, p.y - 1}, {p.x, p.y + 1}};
     for (const cv::Point& q : around) {
@@ -204,12 +206,32 @@ cv::Mat rim_seeds(const cv::Mat& shading, const cv::Mat& mask, double rim_shadin
   for (const cv::Point& p : edge) rim.at<unsigned char>(p) = is_rim(p) ? 1 : 0;
   vote_along_outlines(mask, rim);
   for (const cv::Point& p : edge) {
-    if (rim.at<unsigned char>(p) != 0 && seed_outside(p)) {
-      has_rim[static_cast<std::size_t>(parts.at<int>(p))] = 1;
+    const auto part = static_cast<std::size_t>(parts.at<int>(p));
+    if (rim.at<unsigned char>(p) != 0) {
+      if (seed_outside(p)) {
+        ++rim_pixels[part];
+        ++outline_pixels[part];
+      }
+    } else {
+      bool any = false;
+      outside(p, [&](cv::Point) { any = true; });
+      outline_pixels[part] += any ? 1 : 0;
     }
   }
+  // A part whose outline is rim along less than a tenth of it is a plate or a box whose edge
+  // passed the test in places: a blurred edge pixel between the paper and a flat face reads S
+  // 0.44 beside 0.87 3 px in, and marched from those few seeds alone the flat face ramps up from
+  // them (slope 0.2 at S 0.98). It is seeded all round, as a part with no rim is. Bodies with a
+  // rim have far more (the vase lying down 0.6, domes 0.84 and up, the scanned figurines mostly
+  // 0.13-0.8). Kiosk draws 0-19, sphere-plate: 0.086 -> 0.073; a twentieth 0.080; a quarter 0.073
+  // and bull-1 0.206 -> 0.207.
+  constexpr double kLeastRimShareForCliffs = 0.1;
+  auto too_little_rim = [&](std::size_t part) {
+    return rim_pixels[part] == 0 ||
+           rim_pixels[part] < kLeastRimShareForCliffs * outline_pixels[part];
+  };
   for (const cv::Point& p : edge) {
-    if (has_rim[static_cast<std::size_t>(parts.at<int>(p))]) continue;
+    if (!too_little_rim(static_cast<std::size_t>(parts.at<int>(p)))) continue;
     // A part that reaches the frame's edge with nothing outside has its edge pixels as seeds.
     if (!seed_outside(p)) seeds.at<unsigned char>(p) = 255;
   }

@@ -32,7 +32,8 @@ cv::Mat shading_image(const cv::Mat& value, const cv::Mat& mask, const Materials
 // least 1.5 times higher 3 px in). There z = 0 holds, and the backdrop pixel beyond is a seed.
 // Elsewhere the object ends in a cliff of unknown height (a plate's edge, a vase cut off at its
 // mouth): no seed, so that no false z = 0 is propagated inwards. A connected part of the mask
-// with no rim at all (a plate) is seeded all round, fixing its free offset.
+// with no rim at all (a plate), or rim along less than a tenth of its outline, is seeded all
+// round, fixing its free offset.
 // distance: distance_inside(mask) if the caller has it already, else computed here.
 // Under a lamp off the axis (light, with soft = soft_silhouette(mask) for the outline's normals)
 // shading is n . L, and a rim pixel reads the lamp's part in the image plane, n_out . L, on top:

@@ -394,5 +394,30 @@ TEST(RimSeeds, APartWithNoRimIsSeededAllRound) {
   EXPECT_EQ(seeds.at<unsigned char>(20, 30), 255);
 }
 
+TEST(RimSeeds, APlateWhoseEdgeReadsAsARimInOnePlaceIsSeededAllRound) {
+  // A flat plate (S = 1) whose top edge rises like a rim along `stretch` px: a blurred edge pixel
+  // between the paper and the plate reads that way through a kiosk camera. Its outline is 96 px.
+  cv::Mat mask = cv::Mat::zeros(30, 60, CV_8U);
+  mask(cv::Rect(10, 10, 40, 10)).setTo(255);
+  auto seeds_with_rim = [&](int stretch) {
+    cv::Mat shading(mask.size(), CV_32F, cv::Scalar(1));
+    for (int y = 10; y < 20; ++y) {
+      const double d = y - 10 + 0.5;  // px from the top edge
+      shading(cv::Rect(20, y, stretch, 1)).setTo(std::min(1.0, std::sqrt(2 * d / 10.0)));
+    }
+    return rim_seeds(shading, mask, 0.35);
+  };
+  const cv::Mat little = seeds_with_rim(6);  // a sixteenth of the outline
+  EXPECT_EQ(little.at<unsigned char>(9, 22), 255);
+  EXPECT_EQ(little.at<unsigned char>(15, 9), 255);
+  EXPECT_EQ(little.at<unsigned char>(15, 50), 255);
+  EXPECT_EQ(little.at<unsigned char>(20, 30), 255);
+  const cv::Mat more = seeds_with_rim(16);  // a sixth: a body with a rim and cliffs
+  EXPECT_EQ(more.at<unsigned char>(9, 30), 255);
+  EXPECT_EQ(more.at<unsigned char>(15, 9), 0);
+  EXPECT_EQ(more.at<unsigned char>(15, 50), 0);
+  EXPECT_EQ(more.at<unsigned char>(20, 30), 0);
+}
+
 }  // namespace
 }  // namespace shadescan
