@@ -292,7 +292,17 @@ cv::Mat fast_marching_oblique(const cv::Mat& speed, const cv::Mat& mask, const c
     // A root beyond both one-axis updates is the quadratic's other branch, not a front.
     return std::min({best, a + rise(f, lx, cx, ax.side), b + rise(f, ly, cy, ay.side)});
   };
-  march(px, W, solve);
+  // Nothing lies below the backdrop: z >= 0. u only grows away from the seeds, and towards the
+  // lamp a face's u falls, so a flat face that reads a little brighter than l_z (noise, an
+  // ambient share taken off a little too large, a highlight) seems turned to the lamp and the
+  // front runs on below the face's plane: through the kiosk camera the sphere-on-plate's plate
+  // sank 50-90 px on the lamp's side of the sphere (kiosk draws 0-19: 0.073 -> 0.046, held out
+  // 40-79 and 80-119 0.084 -> 0.046 and 0.096 -> 0.056).
+  auto above_backdrop = [&](std::size_t i) {
+    const int x = static_cast<int>(i % W) - 1, y = static_cast<int>(i / W) - 1;
+    return std::max(solve(i), plane(x, y));
+  };
+  march(px, W, above_backdrop);
   return settled(px, mask.size(), [&](float u, int x, int y) {
     return static_cast<float>((u - plane(x, y)) / lz * spacing);
   });

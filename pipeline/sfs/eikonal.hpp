@@ -21,7 +21,8 @@ cv::Mat fast_marching(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& 
 // march is in u = L . (x, y, z), which grows from the silhouette to the points that face the lamp
 // (S = 1) as z does under the camera's lamp. speed is F = sqrt(1/S^2 - 1) as above; max_slope caps
 // the rise of u per grid step where the surface turns edge-on to the camera (a slope, unitless).
-// Seeds are at z = 0. Returns z, in the unit of spacing, as fast_marching does. Throws
+// Seeds are at z = 0, and nothing comes out below them (z >= 0: the backdrop). Returns z, in the
+// unit of spacing, as fast_marching does. Throws
 // Error(usage) for a light that is not a unit vector with l_z > 0.1.
 cv::Mat fast_marching_oblique(const cv::Mat& speed, const cv::Mat& mask, const cv::Mat& seeds,
                               const cv::Vec3d& light, double spacing, double max_slope);

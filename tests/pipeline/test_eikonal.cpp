@@ -164,6 +164,33 @@ TEST(FastMarchingOblique, RecoversAHemisphereUnderATiltedLamp) {
   EXPECT_LE(cv::norm(top - cv::Point(c, c)), 3.0);
 }
 
+TEST(FastMarchingOblique, AFlatPlateDoesNotSinkBelowTheBackdrop) {
+  // A plate on the backdrop under a lamp 21 deg off the axis, seeded all round: its shading is
+  // l_z, read 0.02 darker to 0.03 brighter (noise, an ambient share taken off a little too
+  // large). Where it reads brighter the face seems turned to the lamp, and u, which only grows
+  // from the seeds, cannot fall back to the plate's plane towards the lamp: before z >= 0 was
+  // held, it sank by up to 5.3 px.
+  const cv::Vec3d light = lamp(21, 0);
+  cv::Mat mask = cv::Mat::zeros(120, 200, CV_8U);
+  mask(cv::Rect(20, 20, 160, 80)).setTo(255);
+  cv::Mat shading(mask.size(), CV_32F);
+  cv::RNG rng(7);
+  rng.fill(shading, cv::RNG::UNIFORM, light[2] - 0.02, std::min(1.0, light[2] + 0.03));
+  cv::Mat speed(mask.size(), CV_32F);
+  for (int y = 0; y < speed.rows; ++y) {
+    for (int x = 0; x < speed.cols; ++x) {
+      const double c = shading.at<float>(y, x);
+      speed.at<float>(y, x) = static_cast<float>(std::sqrt(1 / (c * c) - 1));
+    }
+  }
+  const cv::Mat z = fast_marching_oblique(speed, mask, outside_of(mask), light, 1.0, 50);
+  double lowest = 0, highest = 0;
+  cv::minMaxLoc(z, &lowest, &highest, nullptr, nullptr, mask);
+  EXPECT_GE(lowest, -1e-3);  // u is a float near 150: its rounding
+  // The noise still lifts it where it reads darker, by a few px at most over 160.
+  EXPECT_LT(highest, 8.0);
+}
+
 TEST(FastMarchingOblique, RefusesALampBehindTheObject) {
   const LitHemisphere h = lit_hemisphere(10, {0, 0, 1});
   EXPECT_THROW(fast_marching_oblique(h.speed, h.mask, outside_of(h.mask), {1, 0, 0}, 1, 50), Error);
