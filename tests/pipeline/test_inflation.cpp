@@ -9,14 +9,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/sfs/color_sfs.hpp"
+
 namespace shadescan {
 namespace {
-
-cv::Mat inside_of(const cv::Mat& mask) {
-  cv::Mat inside;
-  cv::distanceTransform(mask, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  return inside;
-}
 
 TEST(BallInflation, IsTheHeightOfTheHighestInscribedBall) {
   // Blobs of random discs and a bar, clipped by the frame; every pixel against the definition,
@@ -29,7 +25,7 @@ TEST(BallInflation, IsTheHeightOfTheHighestInscribedBall) {
                  cv::Scalar(255), cv::FILLED);
     cv::line(mask, {0, rng.uniform(0, mask.rows)}, {mask.cols - 1, rng.uniform(0, mask.rows)},
              cv::Scalar(255), 2);
-    const cv::Mat inside = inside_of(mask);
+    const cv::Mat inside = distance_inside(mask);
     const cv::Mat z = ball_inflation(mask, inside);
     for (int y = 0; y < mask.rows; ++y)
       for (int x = 0; x < mask.cols; ++x) {
@@ -51,7 +47,7 @@ TEST(BallInflation, IsTheHeightOfTheHighestInscribedBall) {
 TEST(Inflation, ADiscComesOutAHemisphereUnderEitherPrior) {
   cv::Mat mask = cv::Mat::zeros(201, 241, CV_8U);
   cv::circle(mask, {120, 100}, 80, cv::Scalar(255), cv::FILLED);
-  const cv::Mat inside = inside_of(mask);
+  const cv::Mat inside = distance_inside(mask);
   const double r = 80.5;  // the distance transform's radius: to the first backdrop pixel
   for (const cv::Mat& z : {inflation(mask, inside), ball_inflation(mask, inside)}) {
     EXPECT_NEAR(z.at<float>(100, 120), r, 1.0);
@@ -71,7 +67,7 @@ TEST(BallInflation, ALegIsAsThickAsItIsWideBesideABelly) {
   cv::Mat mask = cv::Mat::zeros(160, 260, CV_8U);
   cv::circle(mask, {80, 80}, 60, cv::Scalar(255), cv::FILLED);
   cv::rectangle(mask, cv::Rect(130, 75, 110, 11), cv::Scalar(255), cv::FILLED);
-  const cv::Mat inside = inside_of(mask);
+  const cv::Mat inside = distance_inside(mask);
   const cv::Mat balls = ball_inflation(mask, inside);
   const cv::Mat piece = inflation(mask, inside);
   EXPECT_NEAR(balls.at<float>(80, 200), 6.0, 0.8);

@@ -9,16 +9,11 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/sfs/color_sfs.hpp"
 #include "pipeline/sfs/inflation.hpp"
 
 namespace shadescan {
 namespace {
-
-cv::Mat inside_of(const cv::Mat& mask) {
-  cv::Mat inside;
-  cv::distanceTransform(mask, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  return inside;
-}
 
 // The rims' seeds of a body whose outline is a rim on the rows above and below `box` and nothing
 // else: the pixels just outside its long sides.
@@ -45,7 +40,7 @@ TEST(StraightWalls, ACanLyingDownHasItsEndsAsWallsAndThePriorIsTheCan) {
   EXPECT_EQ(walls.at<unsigned char>(can.y, can.x + 50), 0);
   EXPECT_EQ(cv::countNonZero(walls(cv::Rect(left + 1, 0, can.width - 2, size.height))), 0);
 
-  const cv::Mat inside = inside_of(mask);
+  const cv::Mat inside = distance_inside(mask);
   const cv::Mat from_rims = distance_past_walls(mask, walls, inside);
   // At an end's middle as far from the outline as at the can's middle: half its width.
   EXPECT_NEAR(from_rims.at<float>(middle, left), 21, 0.5);
@@ -89,7 +84,7 @@ TEST(StraightWalls, AnArcAMostlyBareOutlineAndTheFrameEdgeAreNoWalls) {
     ASSERT_GT(cv::countNonZero(ring) - cv::countNonZero(seeds), 20);
     const cv::Mat walls = straight_walls(mask, seeds);
     EXPECT_EQ(cv::countNonZero(walls), 0);
-    const cv::Mat inside = inside_of(mask);
+    const cv::Mat inside = distance_inside(mask);
     EXPECT_EQ(distance_past_walls(mask, walls, inside).data, inside.data);
   }
   {
