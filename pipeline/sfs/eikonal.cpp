@@ -298,9 +298,16 @@ cv::Mat fast_marching_oblique(const cv::Mat& speed, const cv::Mat& mask, const c
   // front runs on below the face's plane: through the kiosk camera the sphere-on-plate's plate
   // sank 50-90 px on the lamp's side of the sphere (kiosk draws 0-19: 0.073 -> 0.046, held out
   // 40-79 and 80-119 0.084 -> 0.046 and 0.096 -> 0.056).
+  // The backdrop's u at every pixel, looked up (two divisions to find x and y cost more than the
+  // table's filling).
+  std::vector<float> backdrop(px.size(), 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      backdrop[static_cast<std::size_t>(y + 1) * W + x + 1] = static_cast<float>(plane(x, y));
+    }
+  }
   auto above_backdrop = [&](std::size_t i) {
-    const int x = static_cast<int>(i % W) - 1, y = static_cast<int>(i / W) - 1;
-    return std::max(solve(i), plane(x, y));
+    return std::max(solve(i), static_cast<double>(backdrop[i]));
   };
   march(px, W, above_backdrop);
   return settled(px, mask.size(), [&](float u, int x, int y) {
