@@ -84,7 +84,9 @@ Reconstruction reconstruct(const cv::Mat& input, const Params& params, const cv:
     const BackdropModel backdrop =
         background.empty() ? backdrop_from_border(work)
                            : backdrop_from_reference(reduce_frame(as_bgr8(background), f), work);
-    r.outline = outline_on_frame(backdrop_outline(work, backdrop, effective), bgr, f, effective);
+    Outline found = backdrop_outline(work, backdrop, effective);
+    if (f == 1) read_within_the_edge(found);
+    r.outline = outline_on_frame(found, bgr, f, effective);
     r.backdrop_light = backdrop.brightness;
   } else {
     r.outline = find_outline(bgr, effective);

@@ -249,4 +249,13 @@ Outline backdrop_outline(const cv::Mat& bgr, const BackdropModel& backdrop, cons
   return out;
 }
 
+void read_within_the_edge(Outline& outline) {
+  // A vase's mouth against grey paper: 186 183 185 on the row above, 170 177 197 on the row
+  // beside it. Read, that row was seeded and pinned the mouth, at its full height, to the
+  // backdrop's (640x480, kiosk draws 40-119, held out: the vase 0.113 -> 0.084). At 1920x1080,
+  // on the work frame, dropping what the edge gave back lost a little (kiosk draws 0-7: mean
+  // 0.1922 -> 0.1934).
+  if (!outline.read_mask.empty()) outline.read_mask &= outline.mask;
+}
+
 }  // namespace shadescan

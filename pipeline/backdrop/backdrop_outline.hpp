@@ -33,4 +33,11 @@ cv::Mat backdrop_mask(const cv::Mat& bgr, const BackdropModel& backdrop, const P
 // are kept as read_mask, what the depth stages read.
 Outline backdrop_outline(const cv::Mat& bgr, const BackdropModel& backdrop, const Params& params);
 
+// read_mask less the pixels that the placed edge gave back to the paper, for an outline found on
+// the frame's own pixels. Beside a strong edge JPEG's subsampled chroma tints a row of paper
+// with the object's colour at the paper's brightness; the colour test takes it and the rims'
+// test seeds it. On a work frame (work_frame.hpp) that row is averaged into its block and the
+// pixels the edge gives back are the rim's own: there the colour test is read whole.
+void read_within_the_edge(Outline& outline);
+
 }  // namespace shadescan

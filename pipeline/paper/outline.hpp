@@ -21,7 +21,8 @@ struct Outline {
   std::vector<Component> components;  // largest first, at most params.max_objects (0: all)
   // The pixels the depth stages read where they are not `mask`'s: the backdrop outline's colour
   // test, whose edge at_half_coverage moved by up to a pixel for the footprint (the depth
-  // stages' constants were chosen on the colour test's edge). Empty: mask.
+  // stages' constants were chosen on the colour test's edge), on the frame's own pixels less
+  // what that edge gave back to the paper (read_within_the_edge). Empty: mask.
   cv::Mat read_mask;
 };
 

@@ -1,7 +1,8 @@
 // The backdrop outline's edge at half coverage (pipeline/backdrop/half_coverage.hpp): on an
 // antialiased disc a mask a pixel too large or too small comes back to the pixels the disc
 // covers at least half of; too little contrast, or the frame's edge, leaves the mask alone; and
-// on kiosk pictures the stage's footprint is closer to the truth than the colour test's mask.
+// on kiosk pictures the stage's footprint is closer to the truth than the colour test's mask;
+// on a frame of its own size the depth stages read no paper that the placed edge gave back.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,8 +10,10 @@
 
 #include "pipeline/backdrop/backdrop_outline.hpp"
 #include "pipeline/backdrop/half_coverage.hpp"
+#include "pipeline/reconstruct.hpp"
 #include "synth/capture.hpp"
 #include "synth/scene.hpp"
+#include "synth/surface.hpp"
 
 namespace shadescan {
 namespace {
@@ -100,6 +103,40 @@ TEST(HalfCoverage, TheKioskFootprintIsCloserToTheTruthThanTheColourTest) {
     EXPECT_EQ(cv::countNonZero(outline.read_mask != backdrop_mask(s.image, backdrop, p)), 0)
         << name;
   }
+}
+
+// A terracotta block on grey paper through JPEG at the kiosk's quality: its subsampled chroma
+// tints the paper's row above the top edge with the block's colour at the paper's brightness.
+cv::Mat block_through_jpeg() {
+  cv::Mat img(160, 200, CV_8UC3, cv::Scalar(186, 186, 186));
+  img(cv::Rect(50, 64, 100, 64)).setTo(cv::Scalar(53, 93, 168));
+  synth::compress_jpeg(img, 85);
+  return img;
+}
+
+TEST(HalfCoverage, TheDepthStagesDoNotReadPaperThatJpegTintedBesideAnEdge) {
+  const cv::Mat img = block_through_jpeg();
+  Params p;
+  p.outline = "backdrop";
+  p.max_objects = 0;
+  const BackdropModel backdrop = backdrop_from_border(img);
+  const cv::Rect above(0, 0, img.cols, 64), block(50, 64, 100, 64);
+  Outline outline = backdrop_outline(img, backdrop, p);
+  // The colour test takes that row (measured: 98 of its 100 pixels), the placed edge does not.
+  ASSERT_GT(cv::countNonZero(outline.read_mask(above)), 40);
+  EXPECT_EQ(cv::countNonZero(outline.mask(above)), 0);
+  read_within_the_edge(outline);
+  EXPECT_EQ(cv::countNonZero(pixels_read(outline)(above)), 0);
+  EXPECT_EQ(cv::countNonZero(pixels_read(outline)(block)), 100 * 64);  // the block read whole
+}
+
+TEST(HalfCoverage, AFrameOfItsOwnSizeIsReadWithinThePlacedEdge) {
+  Params p;
+  p.mode = "color-sfs";
+  const Reconstruction r = reconstruct(block_through_jpeg(), p);
+  ASSERT_EQ(r.work_factor, 1);
+  EXPECT_EQ(cv::countNonZero(pixels_read(r.outline)(cv::Rect(0, 0, 200, 64))), 0);
+  EXPECT_EQ(cv::countNonZero(pixels_read(r.outline)(cv::Rect(50, 64, 100, 64))), 100 * 64);
 }
 
 }  // namespace
