@@ -299,13 +299,12 @@ void fill_unreadable(cv::Mat& shading, const cv::Mat& value, const cv::Mat& mask
 // own slant explains the ambient read (measured on the clean scenes, where the truth is a lamp
 // at the camera), and within kLeastTilt of the axis the camera's march is kept (a threshold of
 // the correction this march replaced, not measured again). And a rim that follows the law less
-// closely than kLeastFit (RMS of S; the scanned animals' rims, with legs, fur and folds, fit to
-// 0.05-0.16, the smooth scenes' to 0.01-0.08 at kiosk noise) gives a lamp too rough to solve
-// by: it is reported, not used. At 0.07 the vase's rim (0.08 on kiosk draw 0) was left out,
+// closely than kRoughestLightFit (RMS of S; the scanned animals' rims, with legs, fur and folds,
+// fit to 0.05-0.16, the smooth scenes' to 0.01-0.08 at kiosk noise) gives a lamp too rough to
+// solve by: it is reported, not used. At 0.07 the vase's rim (0.08 on kiosk draw 0) was left out,
 // and its shading with it; since the rims' test reads a rim beside a cast shadow one ring in,
 // 0.1 takes it and no scanned mean moves by more than 0.001 (kiosk draws 0 and 1).
 constexpr double kLeastAmbient = 0.1;
-constexpr double kLeastFit = 0.1;
 constexpr double kLeastTilt = 5 * std::numbers::pi / 180;
 
 bool tilted(const LightEstimate& light) {
@@ -453,9 +452,9 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   if (estimate) {
     // The backdrop beside the object shows the lamp too, in the shadow it throws: what an
     // outline with no rim (a plate's, a box's) cannot say.
-    out.light =
-        estimate_light(out.shading, mask, inside_by, soft, read_cast_shadow(bgr, mask, field));
-    if (out.light.samples > 0 && out.light.residual <= kLeastFit) {
+    out.light = estimate_light(out.shading, mask, inside_by, soft,
+                               read_cast_shadow(bgr, mask, field), pixel_mean <= 1);
+    if (out.light.samples > 0 && out.light.residual <= kRoughestLightFit) {
       solved_by_light = out.light.ambient >= kLeastAmbient;
       take_off_ambient(out.shading, mask, out.light, params.sfs_min_shading);
       if (tilted(out.light)) lamp = out.light.direction;

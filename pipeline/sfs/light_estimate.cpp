@@ -246,7 +246,8 @@ constexpr double kAmbientSlack = 0.15;
 }  // namespace
 
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
-                             const cv::Mat& soft_given, const CastShadow& shadow) {
+                             const cv::Mat& soft_given, const CastShadow& shadow,
+                             bool first_pixel_blurred) {
   const bool shadow_seen = shadow.pixels > 0 && shadow.concentration >= kLeastConcentration;
   auto outline_lamp = [&](const std::vector<CliffSample>& outline) {
     return shadow_seen ? shadow_cliff_lamp(outline, shadow) : cliff_lamp(outline);
@@ -258,7 +259,7 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
   cv::Sobel(soft, gy, CV_32F, 0, 1);
   std::vector<RimSample> rim;
   std::vector<CliffSample> outline;
-  std::size_t border = 0;
+  std::size_t border = 0, cliffs = 0, blurred = 0;
   constexpr int kEdge = 3;  // an object cut by the frame's edge has no rim there
   constexpr double kProbe = 3;
   constexpr double kCliffRise = 0.02, kCliffShading = 0.5;
@@ -285,6 +286,8 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
       if (ix < 0 || iy < 0 || ix >= mask.cols || iy >= mask.rows) continue;
       if (mask.at<unsigned char>(iy, ix) == 0) continue;
       const double s1 = s[x], s4 = shading.at<float>(iy, ix);
+      // Lit like a face from kCliffProbe to kFaceProbe px in, clear of the outline's first pixel.
+      bool face_inside = false;
       {
         const int jx = static_cast<int>(std::lround(x - kCliffProbe * nx)),
                   jy = static_cast<int>(std::lround(y - kCliffProbe * ny));
@@ -294,19 +297,45 @@ LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const 
                     fy = static_cast<int>(std::lround(y - kFaceProbe * ny));
           const bool deep = fx >= 0 && fy >= 0 && fx < mask.cols && fy < mask.rows &&
                             mask.at<unsigned char>(fy, fx) != 0;
-          outline.push_back({nx, ny, at_edge, deep ? shading.at<float>(fy, fx) : at_edge});
+          const double face = deep ? shading.at<float>(fy, fx) : at_edge;
+          outline.push_back({nx, ny, at_edge, face});
+          face_inside =
+              first_pixel_blurred && deep && face - at_edge < kCliffRise && at_edge > kCliffShading;
         }
       }
       // A cliff: lit like a face up to its edge, where a rim would be darker than inside.
       ++border;
-      if (s4 - s1 < kCliffRise && s1 > kCliffShading) continue;
+      if (s4 - s1 < kCliffRise && s1 > kCliffShading) {
+        ++cliffs;
+        continue;
+      }
+      // Through a kiosk's lens and JPEG a cliff's first pixel mixes with the paper beside it and
+      // reads darker: its rise passes for a rim's, and the face's S, fitted as a rim's, pulls the
+      // lamp its way (the vase's mouth and foot, on the four tuning draws whose lamp the fit put
+      // 10-22 deg off: l_y 0.16-0.37 off towards the mouth). Lit like a face clear of that
+      // pixel, it is a cliff too. On a reduced frame's grid (at 1920x1080 a grid pixel is six
+      // of the frame's) the blur stays within the first pixel, and read so the vase lost
+      // instead (kiosk draws 0-7: 0.074 -> 0.081).
+      if (face_inside) {
+        ++blurred;
+        continue;
+      }
       rim.push_back({nx, ny, std::clamp(2 * s1 - s4, 0.0, 1.0), s4 - s1});
     }
   }
   LightEstimate out;
-  // Too little outline to say anything of the lamp; or mostly cliffs, more than the trimmed fit
-  // below can leave out (a third).
-  if (rim.size() < 40 || 3 * rim.size() < 2 * border) return outline_lamp(outline);
+  // Too little outline to say anything of the lamp.
+  if (rim.size() < 40) return outline_lamp(outline);
+  if (3 * (cliffs + blurred) > border) {
+    // Mostly cliffs, more than the trimmed fit below can leave out (a third): the outline's lamp.
+    // Where the cliffs read clear of their blurred first pixel are what makes it so (a vase's
+    // mouth and foot), only if that lamp fits: the vase of kiosk draw 10, solved under the
+    // camera's lamp after the outline's fitted too roughly to take, went 0.067 -> 0.177, and
+    // under its rims' lamp it stays 0.066.
+    LightEstimate by_outline = outline_lamp(outline);
+    if (3 * cliffs > border || (by_outline.samples > 0 && by_outline.residual <= kRoughestLightFit))
+      return by_outline;
+  }
   // A thousand rim pixels are as good as all of them for three numbers, and cost a millisecond.
   if (rim.size() > 1500) {
     std::vector<RimSample> few;

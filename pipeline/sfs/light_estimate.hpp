@@ -18,6 +18,10 @@ struct LightEstimate {
   double residual = 0;  // RMS of S about the fit on those pixels
 };
 
+// A lamp whose fit leaves a larger residual than this is too rough to solve by (color_sfs.cpp
+// says why 0.1): reported, not used.
+inline constexpr double kRoughestLightFit = 0.1;
+
 // shading: S = V / albedo (CV_32F, the paint's brightest point 1); mask: the object (CV_8U);
 // inside_by: distance_inside(mask). Cliffs (a plate's edge, where S is the face's) and pixels at
 // the frame's edge are outliers of the rim's law and are trimmed from the fit. soft:
@@ -29,7 +33,11 @@ struct LightEstimate {
 // outline that shows no rim is then read under the shadow's azimuth and ambient share, which gives
 // the tilt of a face facing the camera too (a plate, whose edge alone says nothing of the lamp);
 // and a rim fit whose ambient share the shadow's darkness rules out is read so instead.
+// first_pixel_blurred: the grid samples the frame's own pixels (not a reduced frame's means), so
+// that the lens's blur and JPEG's chroma reach the outline's first grid pixel: a cliff is then
+// also told by its S 2 and 5 px in.
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
-                             const cv::Mat& soft = {}, const CastShadow& shadow = {});
+                             const cv::Mat& soft = {}, const CastShadow& shadow = {},
+                             bool first_pixel_blurred = false);
 
 }  // namespace shadescan

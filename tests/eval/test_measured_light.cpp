@@ -158,6 +158,32 @@ TEST(LightEstimate, ARimTurnedFromTheLampStillShowsItsLamp) {
   }
 }
 
+TEST(LightEstimate, ACliffBlurredAtItsFirstPixelIsNoRim) {
+  // The vase's mouth and foot are cliffs whose first pixel the lens and JPEG darken: read as rims
+  // they put the lamp 21.6 and 15.2 deg off on draws 7 and 11 (NRMSE 0.143 and 0.158).
+  for (int variant : {7, 11}) {
+    const KioskRun run = shipped_color_sfs("vase", variant);
+    ASSERT_TRUE(run.r.light) << variant;
+    EXPECT_LT(run.lamp_error_deg(), 5.0) << variant;  // measured: 2.6 and 2.5
+    EXPECT_LT(run.nrmse(), 0.08) << variant;          // measured: 0.060 and 0.057
+  }
+}
+
+TEST(LightEstimate, BlurredCliffsTakeTheOutlinesLampOnlyWhereItFits) {
+  // The plate of draw 40 is mostly cliffs once its blurred ones count: the outline's lamp, read
+  // from the shadow (left to the rims, 23.9 deg off, NRMSE 0.144). The vase of draw 10 is too,
+  // but there the outline's lamp fits too roughly to take, and its rims' is kept (with the
+  // camera's lamp instead, NRMSE 0.177).
+  const KioskRun plate = shipped_color_sfs("sphere-plate", 40);
+  ASSERT_TRUE(plate.r.light);
+  EXPECT_LT(plate.lamp_error_deg(), 4.0);  // measured: 1.6
+  EXPECT_LT(plate.nrmse(), 0.06);          // measured: 0.035
+  const KioskRun vase = shipped_color_sfs("vase", 10);
+  ASSERT_TRUE(vase.r.light);
+  EXPECT_LT(vase.lamp_error_deg(), 5.0);  // measured: 2.7
+  EXPECT_LT(vase.nrmse(), 0.1);           // measured: 0.066
+}
+
 TEST(LightEstimate, CameraLightMakesNoEstimate) {
   const synth::Scene scene = synth::make_scene("lettered-dome");
   EXPECT_FALSE(reconstruct(scene.image, color_sfs("camera")).light);
