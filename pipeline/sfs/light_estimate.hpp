@@ -35,7 +35,8 @@ inline constexpr double kRoughestLightFit = 0.1;
 // and a rim fit whose ambient share the shadow's darkness rules out is read so instead.
 // first_pixel_blurred: the grid samples the frame's own pixels (not a reduced frame's means), so
 // that the lens's blur and JPEG's chroma reach the outline's first grid pixel: a cliff is then
-// also told by its S 2 and 5 px in.
+// also told by its S 2 and 5 px in. Where only such cliffs make the outline mostly cliffs, its
+// lamp is taken only if it fits to kRoughestLightFit; else the rims' fit is.
 LightEstimate estimate_light(const cv::Mat& shading, const cv::Mat& mask, const cv::Mat& inside_by,
                              const cv::Mat& soft = {}, const CastShadow& shadow = {},
                              bool first_pixel_blurred = false);
