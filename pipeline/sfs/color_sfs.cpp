@@ -438,7 +438,8 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   }
   // The blurred mask serves the albedo's smoothing and the light's outline normals.
   const cv::Mat soft = soft_silhouette(mask);
-  out.albedo = material_albedo(value, mask, out.materials, params.sfs_albedo_percentile, soft);
+  out.albedo =
+      material_albedo(value, mask, out.materials, params.sfs_albedo_percentile, soft, pixel_mean);
   out.shading = shading_image(value, mask, out.materials, out.albedo, params.sfs_min_shading);
   // One distance transform serves the fill's, the rims' and the inflation's "how far inside" (it
   // was computed twice, the costliest part of both).

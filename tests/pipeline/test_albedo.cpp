@@ -1,0 +1,96 @@
+// The albedo of each paint from the ratio of V across the borders between paints, on hand-made
+// pictures whose paints and shading are known exactly.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "pipeline/sfs/albedo.hpp"
+#include "pipeline/sfs/materials.hpp"
+
+namespace shadescan {
+namespace {
+
+Materials two_paints(const cv::Mat& label) {
+  Materials m;
+  m.label = label;
+  m.chroma = {{0.30f, 0.32f}, {0.31f, 0.33f}};
+  m.pixels = {cv::countNonZero(label == 0), cv::countNonZero(label == 1)};
+  return m;
+}
+
+TEST(Albedo, ASphereOnAPlateOfItsOwnPaintIsNotReadAcrossItsRim) {
+  // One paint the camera's tints split into two "paints": the plate (0) with a patch of it
+  // labelled 1, and a sphere (1) standing on it, lit from the camera. The patch's border is a
+  // border on a flat surface (ratio 1); the sphere's border is its occluding rim, where its V
+  // falls to 0 and the plate's stays: a ratio of 0.1-0.3 that is no albedo ratio. The rim has
+  // three times the patch's pairs, so their median read the sphere's paint as a third of the
+  // plate's.
+  constexpr int kSize = 300, kRadius = 60;
+  constexpr float kPaint = 0.8f;
+  const cv::Mat mask(kSize, kSize, CV_8U, cv::Scalar(255));
+  cv::Mat value(kSize, kSize, CV_32F, cv::Scalar(kPaint));
+  cv::Mat label(kSize, kSize, CV_8U, cv::Scalar(0));
+  label(cv::Rect(30, 30, 60, 20)).setTo(1);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const double r2 = (x - 150.0) * (x - 150.0) + (y - 150.0) * (y - 150.0);
+      if (r2 >= kRadius * kRadius) continue;
+      label.at<unsigned char>(y, x) = 1;
+      value.at<float>(y, x) = kPaint * static_cast<float>(std::sqrt(1 - r2 / (kRadius * kRadius)));
+    }
+  }
+  const std::vector<double> albedo = material_albedo(value, mask, two_paints(label), 99);
+  ASSERT_EQ(albedo.size(), 2u);
+  EXPECT_NEAR(albedo[1] / albedo[0], 1.0, 0.01);
+}
+
+TEST(Albedo, ABorderWhoseLabelsAlternateStillJoinsItsPaints) {
+  // Two paints (0.8 and 0.6) on a surface whose shading falls from 1 to 0.2 across the picture;
+  // the paint on the right never faces the lamp, so only the border tells its albedo. Along the
+  // border the labels alternate pixel by pixel for 8 columns, as a camera's blurred colours do:
+  // no pair across it has its own paint one pixel further on, so none is steady, and the border
+  // is read from all its pairs rather than left out (which would put the right paint's top at
+  // S = 1: an albedo of 0.36).
+  constexpr int kWidth = 200, kHeight = 100, kBorder = 100;
+  const cv::Mat mask(kHeight, kWidth, CV_8U, cv::Scalar(255));
+  cv::Mat value(kHeight, kWidth, CV_32F), label(kHeight, kWidth, CV_8U);
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      int paint = x < kBorder ? 0 : 1;
+      if (x >= kBorder - 4 && x < kBorder + 4) paint = (x + y) % 2;
+      label.at<unsigned char>(y, x) = static_cast<unsigned char>(paint);
+      const float shading = 1.0f - 0.004f * static_cast<float>(x);
+      value.at<float>(y, x) = (paint == 0 ? 0.8f : 0.6f) * shading;
+    }
+  }
+  const std::vector<double> albedo = material_albedo(value, mask, two_paints(label), 99);
+  ASSERT_EQ(albedo.size(), 2u);
+  EXPECT_NEAR(albedo[1] / albedo[0], 0.75, 0.02);
+}
+
+TEST(Albedo, OnAGridOfMeansAShadowsEdgeIsNoSteadyBorder) {
+  // One paint on a plate, the right half in a shadow (V 0.8 -> 0.4 over a penumbra falling 5 % a
+  // pixel), labelled apart from the lit half by the ambient light's tint; a patch of the
+  // shadow's label on the lit side, on the flat plate. Within the penumbra V goes on within a
+  // tenth a pixel, as a steady border's does through a single pixel's noise; on a grid of 3 x 3
+  // means, whose noise is a third, it is not steady, and the patch's border gives the ratio: 1.
+  constexpr int kWidth = 300, kHeight = 200, kPenumbra = 150;
+  const cv::Mat mask(kHeight, kWidth, CV_8U, cv::Scalar(255));
+  cv::Mat value(kHeight, kWidth, CV_32F), label(kHeight, kWidth, CV_8U);
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const int into = std::clamp(x - (kPenumbra - 1), 0, 10);
+      value.at<float>(y, x) = 0.8f * (1.0f - 0.05f * static_cast<float>(into));
+      label.at<unsigned char>(y, x) = x < kPenumbra + 5 ? 1 : 0;
+    }
+  }
+  label(cv::Rect(20, 20, 40, 20)).setTo(0);
+  const std::vector<double> albedo = material_albedo(value, mask, two_paints(label), 99, {}, 3);
+  ASSERT_EQ(albedo.size(), 2u);
+  EXPECT_NEAR(albedo[0] / albedo[1], 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace shadescan
