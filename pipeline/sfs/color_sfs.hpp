@@ -17,7 +17,7 @@ struct ShadingDepth {
   cv::Mat depth;    // CV_32F, px (the unit of x and y: the model comes out in true proportion)
   cv::Mat shading;  // CV_32F, S in [sfs_min_shading, 1] inside the mask, 1 outside
   Materials materials;
-  std::vector<double> albedo;  // per material, V units
+  std::vector<double> albedo;  // per material, V units (over the objects it lies on, by pixels)
   LightEstimate light;         // samples == 0: none made
   double shading_share = 1;    // of the shading's depth in `depth` (prior_fusion.hpp); 1: alone
 };

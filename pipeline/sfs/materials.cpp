@@ -126,4 +126,31 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
   return out;
 }
 
+Materials split_by_object(const Materials& materials, const cv::Mat& mask) {
+  cv::Mat part;
+  const int parts = cv::connectedComponents(mask, part, 8, CV_32S) - 1;
+  const int k = static_cast<int>(materials.chroma.size());
+  if (parts <= 1 || k * parts > 255) return materials;
+  Materials out;
+  out.settled = materials.settled;
+  for (int o = 0; o < parts; ++o) {
+    out.chroma.insert(out.chroma.end(), materials.chroma.begin(), materials.chroma.end());
+  }
+  out.pixels.assign(out.chroma.size(), 0);
+  out.label = cv::Mat::zeros(mask.size(), CV_8U);
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* m = mask.ptr<unsigned char>(y);
+    const auto* l = materials.label.ptr<unsigned char>(y);
+    const auto* p = part.ptr<int>(y);
+    auto* to = out.label.ptr<unsigned char>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (m[x] == 0) continue;
+      const int label = (p[x] - 1) * k + l[x];
+      to[x] = static_cast<unsigned char>(label);
+      ++out.pixels[static_cast<std::size_t>(label)];
+    }
+  }
+  return out;
+}
+
 }  // namespace shadescan

@@ -92,5 +92,37 @@ TEST(Albedo, OnAGridOfMeansAShadowsEdgeIsNoSteadyBorder) {
   EXPECT_NEAR(albedo[0] / albedo[1], 1.0, 0.01);
 }
 
+TEST(Albedo, ObjectsLyingApartAreSolvedApart) {
+  // Two domes lit from the camera, a dark paint (0.5) on the left and a bright one (0.9) on the
+  // right, each ringed by the same third "paint" with the shading of the dome it is on, as the
+  // mixed pixels of a camera's outlines are. Across the rings the two paints chain into one
+  // group with one top, the bright dome's, and the dark dome read S of at most 0.56; solved
+  // apart, each dome's top faces the light.
+  constexpr int kRadius = 35;
+  cv::Mat mask(100, 200, CV_8U, cv::Scalar(0)), value(100, 200, CV_32F, cv::Scalar(0));
+  cv::Mat label(100, 200, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < 100; ++y) {
+    for (int x = 0; x < 200; ++x) {
+      const bool left = x < 100;
+      const double dx = x - (left ? 50.0 : 150.0), dy = y - 50.0, r2 = dx * dx + dy * dy;
+      if (r2 >= kRadius * kRadius) continue;
+      mask.at<unsigned char>(y, x) = 255;
+      const double up = std::sqrt(1 - r2 / (kRadius * kRadius));
+      value.at<float>(y, x) = static_cast<float>((left ? 0.5 : 0.9) * up);
+      label.at<unsigned char>(y, x) = r2 > 30 * 30 ? 2 : left ? 0 : 1;
+    }
+  }
+  Materials m = two_paints(label);
+  m.chroma.push_back({0.32f, 0.33f});
+  m.pixels.push_back(cv::countNonZero((label == 2) & mask));
+  // Joined, the dark paint takes the bright dome's top.
+  EXPECT_GT(material_albedo(value, mask, m, 99)[0], 0.8);
+  const Materials apart = split_by_object(m, mask);
+  ASSERT_EQ(apart.chroma.size(), 6u);
+  const std::vector<double> albedo = material_albedo(value, mask, apart, 99);
+  EXPECT_NEAR(albedo[apart.label.at<unsigned char>(50, 50)], 0.5, 0.02);
+  EXPECT_NEAR(albedo[apart.label.at<unsigned char>(50, 150)], 0.9, 0.03);
+}
+
 }  // namespace
 }  // namespace shadescan
