@@ -20,6 +20,30 @@ Materials two_paints(const cv::Mat& label) {
   return m;
 }
 
+struct Pixel {
+  int paint;
+  float value;
+};
+
+// albedo[1] / albedo[0] of a picture painted pixel by pixel, every pixel object: paint(x, y)
+// gives each pixel's label (0 or 1) and V.
+template <class Paint>
+double albedo_ratio(int width, int height, Paint paint, int pixel_mean = 1) {
+  const cv::Mat mask(height, width, CV_8U, cv::Scalar(255));
+  cv::Mat value(height, width, CV_32F), label(height, width, CV_8U);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const Pixel p = paint(x, y);
+      label.at<unsigned char>(y, x) = static_cast<unsigned char>(p.paint);
+      value.at<float>(y, x) = p.value;
+    }
+  }
+  const std::vector<double> albedo =
+      material_albedo(value, mask, two_paints(label), 99, {}, pixel_mean);
+  EXPECT_EQ(albedo.size(), 2u);
+  return albedo.size() == 2 ? albedo[1] / albedo[0] : 0;
+}
+
 TEST(Albedo, ASphereOnAPlateOfItsOwnPaintIsNotReadAcrossItsRim) {
   // One paint the camera's tints split into two "paints": the plate (0) with a patch of it
   // labelled 1, and a sphere (1) standing on it, lit from the camera. The patch's border is a
@@ -27,23 +51,16 @@ TEST(Albedo, ASphereOnAPlateOfItsOwnPaintIsNotReadAcrossItsRim) {
   // falls to 0 and the plate's stays: a ratio of 0.1-0.3 that is no albedo ratio. The rim has
   // three times the patch's pairs, so their median read the sphere's paint as a third of the
   // plate's.
-  constexpr int kSize = 300, kRadius = 60;
+  constexpr double kRadius = 60;
   constexpr float kPaint = 0.8f;
-  const cv::Mat mask(kSize, kSize, CV_8U, cv::Scalar(255));
-  cv::Mat value(kSize, kSize, CV_32F, cv::Scalar(kPaint));
-  cv::Mat label(kSize, kSize, CV_8U, cv::Scalar(0));
-  label(cv::Rect(30, 30, 60, 20)).setTo(1);
-  for (int y = 0; y < kSize; ++y) {
-    for (int x = 0; x < kSize; ++x) {
-      const double r2 = (x - 150.0) * (x - 150.0) + (y - 150.0) * (y - 150.0);
-      if (r2 >= kRadius * kRadius) continue;
-      label.at<unsigned char>(y, x) = 1;
-      value.at<float>(y, x) = kPaint * static_cast<float>(std::sqrt(1 - r2 / (kRadius * kRadius)));
-    }
-  }
-  const std::vector<double> albedo = material_albedo(value, mask, two_paints(label), 99);
-  ASSERT_EQ(albedo.size(), 2u);
-  EXPECT_NEAR(albedo[1] / albedo[0], 1.0, 0.01);
+  const double ratio = albedo_ratio(300, 300, [&](int x, int y) {
+    const double r2 = (x - 150.0) * (x - 150.0) + (y - 150.0) * (y - 150.0);
+    if (r2 < kRadius * kRadius)
+      return Pixel{1, kPaint * static_cast<float>(std::sqrt(1 - r2 / (kRadius * kRadius)))};
+    const bool patch = x >= 30 && x < 90 && y >= 30 && y < 50;
+    return Pixel{patch ? 1 : 0, kPaint};
+  });
+  EXPECT_NEAR(ratio, 1.0, 0.01);
 }
 
 TEST(Albedo, ABorderWhoseLabelsAlternateStillJoinsItsPaints) {
@@ -53,21 +70,14 @@ TEST(Albedo, ABorderWhoseLabelsAlternateStillJoinsItsPaints) {
   // no pair across it has its own paint one pixel further on, so none is steady, and the border
   // is read from all its pairs rather than left out (which would put the right paint's top at
   // S = 1: an albedo of 0.36).
-  constexpr int kWidth = 200, kHeight = 100, kBorder = 100;
-  const cv::Mat mask(kHeight, kWidth, CV_8U, cv::Scalar(255));
-  cv::Mat value(kHeight, kWidth, CV_32F), label(kHeight, kWidth, CV_8U);
-  for (int y = 0; y < kHeight; ++y) {
-    for (int x = 0; x < kWidth; ++x) {
-      int paint = x < kBorder ? 0 : 1;
-      if (x >= kBorder - 4 && x < kBorder + 4) paint = (x + y) % 2;
-      label.at<unsigned char>(y, x) = static_cast<unsigned char>(paint);
-      const float shading = 1.0f - 0.004f * static_cast<float>(x);
-      value.at<float>(y, x) = (paint == 0 ? 0.8f : 0.6f) * shading;
-    }
-  }
-  const std::vector<double> albedo = material_albedo(value, mask, two_paints(label), 99);
-  ASSERT_EQ(albedo.size(), 2u);
-  EXPECT_NEAR(albedo[1] / albedo[0], 0.75, 0.02);
+  constexpr int kBorder = 100;
+  const double ratio = albedo_ratio(200, 100, [&](int x, int y) {
+    int paint = x < kBorder ? 0 : 1;
+    if (x >= kBorder - 4 && x < kBorder + 4) paint = (x + y) % 2;
+    const float shading = 1.0f - 0.004f * static_cast<float>(x);
+    return Pixel{paint, (paint == 0 ? 0.8f : 0.6f) * shading};
+  });
+  EXPECT_NEAR(ratio, 0.75, 0.02);
 }
 
 TEST(Albedo, OnAGridOfMeansAShadowsEdgeIsNoSteadyBorder) {
@@ -76,20 +86,17 @@ TEST(Albedo, OnAGridOfMeansAShadowsEdgeIsNoSteadyBorder) {
   // shadow's label on the lit side, on the flat plate. Within the penumbra V goes on within a
   // tenth a pixel, as a steady border's does through a single pixel's noise; on a grid of 3 x 3
   // means, whose noise is a third, it is not steady, and the patch's border gives the ratio: 1.
-  constexpr int kWidth = 300, kHeight = 200, kPenumbra = 150;
-  const cv::Mat mask(kHeight, kWidth, CV_8U, cv::Scalar(255));
-  cv::Mat value(kHeight, kWidth, CV_32F), label(kHeight, kWidth, CV_8U);
-  for (int y = 0; y < kHeight; ++y) {
-    for (int x = 0; x < kWidth; ++x) {
-      const int into = std::clamp(x - (kPenumbra - 1), 0, 10);
-      value.at<float>(y, x) = 0.8f * (1.0f - 0.05f * static_cast<float>(into));
-      label.at<unsigned char>(y, x) = x < kPenumbra + 5 ? 1 : 0;
-    }
-  }
-  label(cv::Rect(20, 20, 40, 20)).setTo(0);
-  const std::vector<double> albedo = material_albedo(value, mask, two_paints(label), 99, {}, 3);
-  ASSERT_EQ(albedo.size(), 2u);
-  EXPECT_NEAR(albedo[0] / albedo[1], 1.0, 0.01);
+  constexpr int kPenumbra = 150;
+  const double ratio = albedo_ratio(
+      300, 200,
+      [&](int x, int y) {
+        const int into = std::clamp(x - (kPenumbra - 1), 0, 10);
+        const bool patch = x >= 20 && x < 60 && y >= 20 && y < 40;
+        return Pixel{x < kPenumbra + 5 && !patch ? 1 : 0,
+                     0.8f * (1.0f - 0.05f * static_cast<float>(into))};
+      },
+      3);
+  EXPECT_NEAR(ratio, 1.0, 0.01);
 }
 
 TEST(Albedo, ObjectsLyingApartAreSolvedApart) {
