@@ -46,10 +46,11 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
 // Each material apart on each 8-connected part of the mask: material c on part o becomes
 // o * k + c (k materials), its chromaticity c's. Objects lying apart share no shading, and an
 // albedo solved across the borders of a material on both would join them: through a kiosk camera
-// the mixed pixels of both outlines make a grey "paint" of their own, whose borders chained a
-// green sphere's paint to a blue ellipsoid's, and the sphere's top was scaled by the ellipsoid's
-// (two-objects at 1920x1080, kiosk draw 1: the sphere's S at most 0.5, its height 1.65 times its
-// radius). With more parts than a label can number (k x parts > 255), unchanged.
+// greyish pixels on both (colours between a paint's and white, as the outlines' mixed pixels and
+// the highlights are) make "paints" of their own, whose borders chained a green sphere's paint
+// to a blue ellipsoid's, and the sphere's top was scaled by the ellipsoid's (two-objects at
+// 1920x1080, kiosk draw 1: the sphere's S at most 0.5, its height 1.65 times its radius). With
+// more parts than a label can number (k x parts > 255), unchanged.
 Materials split_by_object(const Materials& materials, const cv::Mat& mask);
 
 }  // namespace shadescan
