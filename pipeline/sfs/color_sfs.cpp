@@ -404,21 +404,6 @@ cv::Mat subsample_means(const cv::Mat& bgr, int f, int m, const cv::Mat& edge) {
   return out;
 }
 
-// The albedo of each of k materials from that of its pieces on each object (split_by_object),
-// weighted by their pixels, for the record's clusters.
-std::vector<double> mean_over_objects(const std::vector<double>& albedo,
-                                      const std::vector<int>& pixels, std::size_t k) {
-  if (albedo.size() == k) return albedo;
-  std::vector<double> sum(k, 0), count(k, 0);
-  for (std::size_t i = 0; i < albedo.size(); ++i) {
-    sum[i % k] += albedo[i] * pixels[i];
-    count[i % k] += pixels[i];
-  }
-  std::vector<double> out(k);
-  for (std::size_t c = 0; c < k; ++c) out[c] = count[c] > 0 ? sum[c] / count[c] : albedo[c];
-  return out;
-}
-
 }  // namespace
 
 ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const Params& params,
@@ -457,7 +442,7 @@ ShadingDepth color_sfs(const cv::Mat& full_bgr, const cv::Mat& full_mask, const 
   const Materials per_object = split_by_object(out.materials, mask);
   const std::vector<double> albedo =
       material_albedo(value, mask, per_object, params.sfs_albedo_percentile, soft, pixel_mean);
-  out.albedo = mean_over_objects(albedo, per_object.pixels, out.materials.chroma.size());
+  out.albedo = mean_over_objects(albedo, per_object, out.materials.chroma.size());
   out.shading = shading_image(value, mask, per_object, albedo, params.sfs_min_shading);
   // One distance transform serves the fill's, the rims' and the inflation's "how far inside" (it
   // was computed twice, the costliest part of both).

@@ -153,4 +153,17 @@ Materials split_by_object(const Materials& materials, const cv::Mat& mask) {
   return out;
 }
 
+std::vector<double> mean_over_objects(const std::vector<double>& albedo, const Materials& split,
+                                      std::size_t k) {
+  if (albedo.size() == k) return albedo;
+  std::vector<double> sum(k, 0), count(k, 0);
+  for (std::size_t i = 0; i < albedo.size(); ++i) {
+    sum[i % k] += albedo[i] * split.pixels[i];
+    count[i % k] += split.pixels[i];
+  }
+  std::vector<double> out(k);
+  for (std::size_t c = 0; c < k; ++c) out[c] = count[c] > 0 ? sum[c] / count[c] : albedo[c];
+  return out;
+}
+
 }  // namespace shadescan

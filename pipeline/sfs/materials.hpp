@@ -53,4 +53,10 @@ Materials segment_materials(const cv::Mat& bgr, const cv::Mat& mask,
 // more parts than a label can number (k x parts > 255), unchanged.
 Materials split_by_object(const Materials& materials, const cv::Mat& mask);
 
+// The albedo of each of k materials from that of its pieces (albedo, one per material of
+// `split`, as split_by_object numbered them), weighted by their pixels: one per paint, for the
+// record's clusters.
+std::vector<double> mean_over_objects(const std::vector<double>& albedo, const Materials& split,
+                                      std::size_t k);
+
 }  // namespace shadescan

@@ -164,8 +164,8 @@ TEST(LightEstimate, ACliffBlurredAtItsFirstPixelIsNoRim) {
   for (int variant : {7, 11}) {
     const KioskRun run = shipped_color_sfs("vase", variant);
     ASSERT_TRUE(run.r.light) << variant;
-    EXPECT_LT(run.lamp_error_deg(), 5.0) << variant;  // measured: 2.6 and 2.5
-    EXPECT_LT(run.nrmse(), 0.08) << variant;          // measured: 0.060 and 0.057
+    EXPECT_LT(run.lamp_error_deg(), 5.0) << variant;  // measured: 2.6 and 3.0
+    EXPECT_LT(run.nrmse(), 0.08) << variant;          // measured: 0.057 and 0.056
   }
 }
 
@@ -176,11 +176,11 @@ TEST(LightEstimate, BlurredCliffsTakeTheOutlinesLampOnlyWhereItFits) {
   // camera's lamp instead, NRMSE 0.177).
   const KioskRun plate = shipped_color_sfs("sphere-plate", 40);
   ASSERT_TRUE(plate.r.light);
-  EXPECT_LT(plate.lamp_error_deg(), 4.0);  // measured: 1.6
+  EXPECT_LT(plate.lamp_error_deg(), 4.0);  // measured: 1.9
   EXPECT_LT(plate.nrmse(), 0.06);          // measured: 0.035
   const KioskRun vase = shipped_color_sfs("vase", 10);
   ASSERT_TRUE(vase.r.light);
-  EXPECT_LT(vase.lamp_error_deg(), 5.0);  // measured: 2.7
+  EXPECT_LT(vase.lamp_error_deg(), 5.0);  // measured: 2.9
   EXPECT_LT(vase.nrmse(), 0.1);           // measured: 0.066
 }
 
